@@ -1,0 +1,381 @@
+// The DEM system's time step, neighbour-list rebuilds with contact-history transfer, and the
+// force loop templated on the contact law.
+//
+// Determinism: the pair force loop runs in parallel over rows (each particle's own pairs) and
+// writes only to that particle and to a per-pair slot; a second pass adds the pair slots to the
+// partner particles in ascending pair order; walls follow, one wall at a time. Every sum is taken
+// in an order that does not depend on the number of threads, so results are bit-identical for
+// any thread count.
+#include "dem/engine/system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <omp.h>
+
+namespace fz::dem {
+
+namespace {
+// Lab point -> wall frame, and wall-frame vectors back to the lab.
+struct Frame {
+  bool identity = true;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Vec3 o = Vec3::Zero();
+  explicit Frame(const WallMotion& m) {
+    if (m.angle != 0) {
+      identity = false;
+      r = m.rotation();
+      o = m.origin;
+    }
+  }
+  Vec3 to_wall(const Vec3& x) const { return identity ? x : Vec3(r.transpose() * (x - o) + o); }
+  Vec3 to_lab_dir(const Vec3& v) const { return identity ? v : Vec3(r * v); }
+};
+}  // namespace
+
+class ForceKernel {
+ public:
+  virtual ~ForceKernel() = default;
+  virtual const ContactLaw& law() const = 0;
+  // New pair q inherits the history of old pair pair_from[q] (-1: a fresh contact); likewise for
+  // each wall's candidate slots.
+  virtual void remap(const std::vector<std::int64_t>& pair_from,
+                     const std::vector<std::vector<std::int64_t>>& wall_from) = 0;
+  virtual void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
+                       const std::vector<std::vector<std::uint32_t>>& wall_candidates,
+                       const SystemSettings& s, StepStats& stats) = 0;
+};
+
+namespace {
+
+template <class Law>
+class KernelFor final : public ForceKernel {
+  using History = typename Law::History;
+
+ public:
+  explicit KernelFor(const Law& law) : law_(law), variant_(law) {}
+  const ContactLaw& law() const override { return variant_; }
+
+  void remap(const std::vector<std::int64_t>& pair_from,
+             const std::vector<std::vector<std::int64_t>>& wall_from) override {
+    std::vector<History> h(pair_from.size());
+    for (std::size_t q = 0; q < pair_from.size(); ++q)
+      if (pair_from[q] >= 0) h[q] = pair_hist_[pair_from[q]];
+    pair_hist_.swap(h);
+    wall_hist_.resize(wall_from.size());
+    wall_patch_.resize(wall_from.size());
+    for (std::size_t w = 0; w < wall_from.size(); ++w) {
+      std::vector<History> wh(wall_from[w].size());
+      std::vector<int> wp(wall_from[w].size(), -1);
+      for (std::size_t k = 0; k < wall_from[w].size(); ++k)
+        if (wall_from[w][k] >= 0) {
+          wh[k] = wall_hist_[w][wall_from[w][k]];
+          wp[k] = wall_patch_[w][wall_from[w][k]];
+        }
+      wall_hist_[w].swap(wh);
+      wall_patch_[w].swap(wp);
+    }
+  }
+
+  void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
+               const std::vector<std::vector<std::uint32_t>>& cand, const SystemSettings& s,
+               StepStats& stats) override {
+    const std::size_t n = p.size();
+    const std::size_t np = list.pairs();
+    pf_.resize(np);
+    pc_.resize(np);
+    pair_hist_.resize(np);
+    const Vec3* x = p.x.data();
+    const Vec3* v = p.v.data();
+    const Vec3* w = p.w.data();
+    const Real* rad = p.radius.data();
+    const Real* mass = p.mass.data();
+    Vec3* f = p.f.data();
+    Vec3* tq = p.tq.data();
+    const std::uint32_t* rs = list.row_start.data();
+    const std::uint32_t* pj = list.partner.data();
+    History* hist = pair_hist_.data();
+    Vec3* pf = pf_.data();
+    Vec3* pc = pc_.data();
+    const Real dt = s.dt;
+    const Vec3 g = s.gravity;
+    const Real mu = s.mu;
+    std::uint64_t contacts = 0;
+
+#pragma omp parallel for schedule(static) reduction(+ : contacts)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 fi = mass[i] * g;
+      Vec3 ti = Vec3::Zero();
+      const Vec3 xi = x[i];
+      const Real ri = rad[i];
+      for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
+        const std::uint32_t j = pj[q];
+        const Vec3 d = x[j] - xi;
+        const Real cut = ri + rad[j];
+        const Real d2 = d.squaredNorm();
+        if (d2 >= cut * cut) {
+          hist[q] = History{};  // separated: the contact and its history end
+          pf[q].setZero();
+          pc[q].setZero();
+          continue;
+        }
+        const Real dist = std::sqrt(d2);
+        ContactState c;
+        c.n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+        c.overlap = cut - dist;
+        c.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+        c.v_rel = v[j] - v[i] - (ri * w[i] + rad[j] * w[j]).cross(c.n);
+        c.mu = mu;
+        const ContactResult r = law_.evaluate(c, hist[q], dt);
+        const Vec3 arm = c.n.cross(r.tangential);  // torque on i = R_i arm, on j = R_j arm
+        fi += r.force;
+        ti += ri * arm;
+        pf[q] = r.force;
+        pc[q] = arm;
+        contacts += r.normal > 0;
+      }
+      f[i] = fi;
+      tq[i] = ti;
+    }
+
+    const std::uint32_t* rv = list.rev_start.data();
+    const std::uint32_t* rp = list.rev_pair.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < n; ++j) {
+      Vec3 fj = Vec3::Zero(), tj = Vec3::Zero();
+      for (std::uint32_t k = rv[j]; k < rv[j + 1]; ++k) {
+        fj -= pf[rp[k]];
+        tj += pc[rp[k]];
+      }
+      f[j] += fj;
+      tq[j] += rad[j] * tj;
+    }
+
+    std::uint64_t wall_contacts = 0;
+    wall_hist_.resize(walls.size());
+    wall_patch_.resize(walls.size());
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      Wall& wall = walls[k];
+      const auto& cw = cand[k];
+      wall_hist_[k].resize(cw.size());
+      wall_patch_[k].resize(cw.size(), -1);
+      slot_f_.resize(cw.size());
+      slot_m_.resize(cw.size());
+      std::visit(
+          [&](const auto& shape) {
+            wall_contacts += wall_forces(shape, wall, cw, p, dt, k);
+          },
+          wall.shape);
+      Vec3 rf = Vec3::Zero(), rm = Vec3::Zero();
+      for (std::size_t s2 = 0; s2 < cw.size(); ++s2) {
+        rf += slot_f_[s2];
+        rm += slot_m_[s2];
+      }
+      wall.reaction_force = rf;
+      wall.reaction_torque = rm;
+    }
+    stats.contacts = contacts;
+    stats.wall_contacts = wall_contacts;
+  }
+
+ private:
+  template <class Shape>
+  std::uint64_t wall_forces(const Shape& shape, const Wall& wall,
+                            const std::vector<std::uint32_t>& cw, Particles& p, Real dt,
+                            std::size_t k) {
+    const Frame frame(wall.motion);
+    History* hist = wall_hist_[k].data();
+    int* patch = wall_patch_[k].data();
+    Vec3* sf = slot_f_.data();
+    Vec3* sm = slot_m_.data();
+    const std::size_t m = cw.size();
+    std::uint64_t contacts = 0;
+#pragma omp parallel for schedule(static) reduction(+ : contacts)
+    for (std::size_t s = 0; s < m; ++s) {
+      const std::uint32_t i = cw[s];
+      const Real ri = p.radius[i];
+      const SurfacePoint sp = shape.closest(frame.to_wall(p.x[i]));
+      const Real overlap = ri - sp.gap;
+      if (overlap <= 0) {
+        hist[s] = History{};
+        sf[s].setZero();
+        sm[s].setZero();
+        continue;
+      }
+      if (sp.patch != patch[s]) {  // moved onto another face: a new contact
+        hist[s] = History{};
+        patch[s] = sp.patch;
+      }
+      const Vec3 out = frame.to_lab_dir(sp.normal);
+      const Vec3 at = p.x[i] - out * sp.gap;  // contact point on the surface
+      ContactState c;
+      c.n = -out;
+      c.overlap = overlap;
+      c.m_eff = p.mass[i];
+      c.v_rel = wall.motion.surface_velocity(at) - p.v[i] - ri * p.w[i].cross(c.n);
+      c.mu = wall.mu;
+      const ContactResult r = law_.evaluate(c, hist[s], dt);
+      p.f[i] += r.force;
+      p.tq[i] += ri * c.n.cross(r.tangential);
+      sf[s] = -r.force;
+      sm[s] = (at - wall.motion.origin).cross(-r.force);
+      contacts += r.normal > 0;
+    }
+    return contacts;
+  }
+
+  Law law_;
+  ContactLaw variant_;
+  std::vector<History> pair_hist_;
+  std::vector<Vec3> pf_, pc_;
+  std::vector<std::vector<History>> wall_hist_;
+  std::vector<std::vector<int>> wall_patch_;
+  std::vector<Vec3> slot_f_, slot_m_;
+};
+
+}  // namespace
+
+System::System(ContactLaw law, SystemSettings settings) : s_(settings) {
+  kernel_ = std::visit(
+      [](const auto& l) -> std::unique_ptr<ForceKernel> {
+        return std::make_unique<KernelFor<std::decay_t<decltype(l)>>>(l);
+      },
+      law);
+  if (!(s_.dt > 0)) throw std::invalid_argument("System: dt must be > 0");
+  if (!(s_.skin > 0)) throw std::invalid_argument("System: skin must be > 0");
+}
+System::~System() = default;
+System::System(System&&) noexcept = default;
+System& System::operator=(System&&) noexcept = default;
+
+const ContactLaw& System::law() const { return kernel_->law(); }
+
+ParticleId System::add_particle(const Vec3& x, const Vec3& v, Real radius, Real density) {
+  const ParticleId pid = next_id_++;
+  p_.add(pid, x, v, radius, density);
+  ++ledger_.inserted;
+  lists_valid_ = false;
+  return pid;
+}
+
+void System::discharge(std::size_t k) {
+  p_.remove(k);
+  ++ledger_.discharged;
+  lists_valid_ = false;
+}
+
+std::size_t System::add_wall(Wall w) {
+  walls_.push_back(std::move(w));
+  lists_valid_ = false;
+  return walls_.size() - 1;
+}
+
+Real System::min_effective_mass() const {
+  // Smallest pair m_eff is that of the two lightest particles; a wall contact has m_eff = m.
+  if (p_.size() == 0) return 0;
+  std::vector<Real> m(p_.mass);
+  std::partial_sort(m.begin(), m.begin() + std::min<std::size_t>(2, m.size()), m.end());
+  return m.size() >= 2 ? m[0] * m[1] / (m[0] + m[1]) : m[0];
+}
+
+void System::rebuild() {
+  // Old lists, by stable id (indices may have changed since they were built).
+  const std::size_t old_pairs = list_.partner.size();
+  std::vector<std::uint32_t> old_rows = std::move(list_.row_start);
+  std::vector<ParticleId> old_partner(old_pairs);
+  for (std::size_t q = 0; q < old_pairs; ++q) old_partner[q] = built_ids_[list_.partner[q]];
+  std::vector<std::vector<ParticleId>> old_wall(wall_candidates_.size());
+  for (std::size_t k = 0; k < wall_candidates_.size(); ++k)
+    for (auto i : wall_candidates_[k]) old_wall[k].push_back(built_ids_[i]);
+  id_slot_.assign(next_id_, -1);
+  for (std::size_t r = 0; r + 1 < old_rows.size(); ++r) id_slot_[built_ids_[r]] = static_cast<std::int64_t>(r);
+
+  const Real cell = s_.cell_factor * (2 * p_.max_radius() + s_.skin);
+  grid_.build(p_.x, cell);
+  if (s_.sort_on_rebuild) {
+    std::vector<std::size_t> order(grid_.order().begin(), grid_.order().end());
+    p_.permute(order);
+    grid_.build(p_.x, cell);
+  }
+  list_.build(p_, grid_, s_.skin);
+  const std::size_t n = p_.size();
+
+  // Pair histories follow the pair (owner id, partner id).
+  std::vector<std::int64_t> pair_from(list_.partner.size(), -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t r = id_slot_[p_.id[i]];
+    if (r < 0) continue;
+    const std::uint32_t b = old_rows[r], e = old_rows[r + 1];
+    for (std::uint32_t q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q) {
+      const ParticleId want = p_.id[list_.partner[q]];
+      for (std::uint32_t o = b; o < e; ++o)
+        if (old_partner[o] == want) {
+          pair_from[q] = o;
+          break;
+        }
+    }
+  }
+
+  // Wall candidates: particles within R + skin of each wall; histories follow (wall, id).
+  wall_candidates_.assign(walls_.size(), {});
+  std::vector<std::vector<std::int64_t>> wall_from(walls_.size());
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const Frame frame(walls_[k].motion);
+    auto& cw = wall_candidates_[k];
+    std::visit(
+        [&](const auto& shape) {
+          for (std::size_t i = 0; i < n; ++i)
+            if (shape.maybe_within(frame.to_wall(p_.x[i]), p_.radius[i] + s_.skin))
+              cw.push_back(static_cast<std::uint32_t>(i));
+        },
+        walls_[k].shape);
+    std::fill(id_slot_.begin(), id_slot_.end(), -1);
+    if (k < old_wall.size())
+      for (std::size_t s = 0; s < old_wall[k].size(); ++s)
+        id_slot_[old_wall[k][s]] = static_cast<std::int64_t>(s);
+    wall_from[k].resize(cw.size());
+    for (std::size_t s = 0; s < cw.size(); ++s) wall_from[k][s] = id_slot_[p_.id[cw[s]]];
+  }
+  kernel_->remap(pair_from, wall_from);
+
+  built_ids_ = p_.id;
+  lists_valid_ = true;
+  ++stats_.rebuilds;
+  stats_.pair_candidates = list_.pairs();
+}
+
+void System::compute_forces() {
+  if (!lists_valid_ || list_.stale(p_)) rebuild();
+  kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_);
+  forces_valid_ = true;
+}
+
+void System::kick(Real half_dt) {
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
+    p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+  }
+}
+
+void System::step() {
+  if (!forces_valid_ || !lists_valid_) compute_forces();
+  const Real dt = s_.dt;
+  kick(0.5 * dt);
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) p_.x[i] += dt * p_.v[i];
+  for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
+  time_ += dt;
+  ++steps_;
+  compute_forces();
+  kick(0.5 * dt);
+}
+
+void System::run(std::uint64_t steps) {
+  for (std::uint64_t k = 0; k < steps; ++k) step();
+}
+
+}  // namespace fz::dem

@@ -1,0 +1,103 @@
+// The DEM system: particles, walls, one contact law, the neighbour lists, and the time step that
+// ties them together (velocity Verlet):
+//   half kick, drift -> move walls -> rebuild lists if stale -> forces (pairs, walls; same law)
+//   -> half kick.
+// No I/O here: observers and writers read the state through const accessors.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "dem/contact/contact_law.hpp"
+#include "dem/core/particles.hpp"
+#include "dem/neighbours/cell_grid.hpp"
+#include "dem/neighbours/verlet_list.hpp"
+#include "dem/walls/wall.hpp"
+
+namespace fz::dem {
+
+struct SystemSettings {
+  Real dt = 1e-5;                     // time step [s]
+  Vec3 gravity{0, 0, -9.81};          // [m/s^2]
+  Real mu = 0.29;                     // particle-particle friction coefficient
+  Real skin = 0.9e-3;                 // Verlet skin [m]
+  Real cell_factor = 1.0;             // cell edge / (2 max R + skin), >= 1
+  bool sort_on_rebuild = true;        // reorder particles by cell at each rebuild (locality)
+};
+
+// Every particle that ever entered is in exactly one entry: inserted = in_domain + discharged.
+struct Ledger {
+  std::uint64_t inserted = 0;
+  std::uint64_t discharged = 0;
+};
+
+struct StepStats {
+  std::uint64_t rebuilds = 0;
+  std::uint64_t pair_candidates = 0;  // pairs in the Verlet list at the last build
+  std::uint64_t contacts = 0;         // pairs with a positive normal force, last step
+  std::uint64_t wall_contacts = 0;    // particle-wall contacts with a positive normal force
+};
+
+class ForceKernel;  // law-specific contact state and force loop (system.cpp)
+
+class System {
+ public:
+  System(ContactLaw law, SystemSettings settings);
+  ~System();
+  System(System&&) noexcept;
+  System& operator=(System&&) noexcept;
+
+  // Adds a solid sphere; returns its stable id. Counts as inserted.
+  ParticleId add_particle(const Vec3& x, const Vec3& v, Real radius, Real density);
+  // Removes the particle at index k. Counts as discharged.
+  void discharge(std::size_t k);
+  std::size_t add_wall(Wall w);
+
+  void step();
+  void run(std::uint64_t steps);
+
+  const Particles& particles() const { return p_; }
+  // For set-up and tests: after changing particles directly, the lists are rebuilt next step.
+  Particles& particles_mut() {
+    lists_valid_ = false;
+    return p_;
+  }
+  const std::vector<Wall>& walls() const { return walls_; }
+  std::vector<Wall>& walls_mut() { return walls_; }
+  const SystemSettings& settings() const { return s_; }
+  const ContactLaw& law() const;
+  const Ledger& ledger() const { return ledger_; }
+  const StepStats& stats() const { return stats_; }
+  const VerletList& verlet() const { return list_; }
+  Real time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+
+  // Smallest effective mass of any contact the current particles can make [kg].
+  Real min_effective_mass() const;
+
+  // Forces from the current state without advancing (rebuilds the lists first if stale).
+  void compute_forces();
+
+ private:
+  void rebuild();
+  void kick(Real half_dt);
+
+  Particles p_;
+  std::vector<Wall> walls_;
+  SystemSettings s_;
+  std::unique_ptr<ForceKernel> kernel_;
+  CellGrid grid_;
+  VerletList list_;
+  std::vector<std::vector<std::uint32_t>> wall_candidates_;  // per wall: particle indices
+  bool lists_valid_ = false;
+  bool forces_valid_ = false;
+  std::vector<ParticleId> built_ids_;   // id of each index when the lists were built
+  std::vector<std::int64_t> id_slot_;   // scratch: id -> old row / slot
+  Ledger ledger_;
+  StepStats stats_;
+  ParticleId next_id_ = 0;
+  Real time_ = 0;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace fz::dem

@@ -1,0 +1,18 @@
+# One test executable per module (unit tests link only what they test), plus physics acceptance
+# tests and regression cases. Every test asserts a number that would be wrong if the physics were.
+include(GoogleTest)
+function(fz_test_exe name dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(srcs)
+    add_executable(${name} ${srcs})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE FZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              FZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
+  endif()
+endfunction()
+fz_test_exe(fz_dem_unit_tests unit/dem fz_dem)
+fz_test_exe(fz_plug_unit_tests unit/plug fz_plug)
+fz_test_exe(fz_coupling_unit_tests unit/coupling fz_coupling)
+fz_test_exe(fz_physics_tests physics fz_dem)
+fz_test_exe(fz_regression_tests regression fz_coupling)
