@@ -1,0 +1,32 @@
+// [run]: how long to simulate, the time step, the random seed, gravity and progress reporting.
+#include "coupling/case/schema.hpp"
+
+namespace fz::coupling {
+
+SectionSpec run_section() {
+  using V = std::vector<double>;
+  return {
+      .name = "run",
+      .doc = "Simulated time, time step, seed, gravity.",
+      .keys =
+          {
+              {"run.duration", ValueType::Real, "s", std::nullopt, Range::above(0),
+               "Simulated time to run."},
+              {"run.dt", ValueType::Real, "s", 0.0, Range::at_least(0),
+               "Time step; 0 = automatic (dt_fraction times the shortest contact duration, from the "
+               "stiffest spring k2 and the smallest mass)."},
+              {"run.dt_fraction", ValueType::Real, "", 0.02, Range::open_closed(0, 0.5),
+               "Automatic time step as a fraction of the shortest contact duration."},
+              {"run.allow_unstable_dt", ValueType::Boolean, "-", false, {},
+               "Run even when dt exceeds the stable limit (otherwise such a dt is refused)."},
+              {"run.seed", ValueType::Integer, "", std::int64_t{1}, Range::at_least(0),
+               "Seed of the random number generator (insertion, size distribution)."},
+              {"run.gravity", ValueType::RealVector3, "m/s^2", V{0.0, 0.0, -9.81}, {},
+               "Gravitational acceleration."},
+              {"run.progress_interval", ValueType::Real, "s", 0.0, Range::at_least(0),
+               "Simulated time between progress lines; 0 = 1/20 of the duration."},
+          },
+  };
+}
+
+}  // namespace fz::coupling
