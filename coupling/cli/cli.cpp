@@ -1,0 +1,222 @@
+// The feedzone command line. Every command is one row of the table in `commands()`: its name,
+// a one-line description, the function that declares its options and the one that runs it.
+#include "coupling/cli/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iostream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coupling/case/case.hpp"
+#include "coupling/case/schema.hpp"
+#include "coupling/output/output_dir.hpp"
+#include "coupling/run_case.hpp"
+#include "coupling/version.hpp"
+
+#if __has_include("coupling/plug_command.hpp")
+#include "coupling/plug_command.hpp"
+#define FZ_HAVE_PLUG_COMMAND 1
+#else
+// TODO: coupling/plug_command.hpp is being written; `feedzone plug` is registered once it exists
+// (touch this file to rebuild). Its declaration, for reference:
+namespace fz::coupling {
+int run_plug_command(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, bool force,
+                     const std::vector<std::string>& overrides);
+}
+#define FZ_HAVE_PLUG_COMMAND 0
+#endif
+
+#if __has_include("coupling/bench_command.hpp")
+#include "coupling/bench_command.hpp"
+#define FZ_HAVE_BENCH_COMMAND 1
+#else
+// TODO: coupling/bench_command.hpp is being written; `feedzone bench` is registered once it
+// exists (touch this file to rebuild). Its declaration, for reference:
+namespace fz::coupling {
+int run_bench_command(const std::vector<std::string>& args);
+}
+#define FZ_HAVE_BENCH_COMMAND 0
+#endif
+
+namespace fz::coupling {
+
+namespace {
+
+// Everything any command can be given; each command declares the options it takes.
+struct CommandArgs {
+  std::string case_file;
+  std::string out;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool force = false;
+  std::vector<std::string> rest;  // unparsed arguments (bench)
+};
+
+struct Command {
+  const char* name;
+  const char* description;
+  void (*declare)(CLI::App& sub, CommandArgs& a);
+  int (*run)(const CommandArgs& a);
+};
+
+void add_case(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("CASE", a.case_file, "Case file (TOML)")->required();
+}
+void add_sets(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("--set", a.sets, "Override a key: section.key=value (repeatable), validated like the file")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+}
+void add_out(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("--out", a.out, "Output folder (default results/<case file stem>)");
+}
+void add_force(CLI::App& sub, CommandArgs& a) {
+  sub.add_flag("--force", a.force, "Replace an existing, non-empty output folder");
+}
+
+std::filesystem::path out_dir(const CommandArgs& a) {
+  return a.out.empty() ? default_out_dir(a.case_file) : std::filesystem::path(a.out);
+}
+
+void declare_run(CLI::App& sub, CommandArgs& a) {
+  add_case(sub, a);
+  add_out(sub, a);
+  add_sets(sub, a);
+  sub.add_option("--threads", a.threads, "OpenMP threads (0 = the runtime's default)")
+      ->check(CLI::NonNegativeNumber);
+  add_force(sub, a);
+}
+int run_run(const CommandArgs& a) {
+  const Case c = Case::load(a.case_file, a.sets);
+  RunOptions opt;
+  opt.out_dir = out_dir(a);
+  opt.threads = a.threads;
+  opt.force = a.force;
+  opt.case_path = a.case_file;
+  OutputDir::check(opt.out_dir, opt.force);  // refuse before any set-up or simulation
+  return run_case(c, opt);
+}
+
+void declare_check(CLI::App& sub, CommandArgs& a) {
+  add_case(sub, a);
+  add_sets(sub, a);
+}
+int run_check(const CommandArgs& a) {
+  const Case c = Case::load(a.case_file, a.sets);
+  std::cout << "ok " << c.hash() << "\n";
+  return 0;
+}
+
+void declare_schema(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("--out", a.out, "Output file (default docs/parameters.md)");
+}
+int run_schema(const CommandArgs& a) {
+  const std::filesystem::path file = a.out.empty() ? std::filesystem::path("docs/parameters.md") : std::filesystem::path(a.out);
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << schema_markdown();
+  out.flush();
+  if (!out) throw std::runtime_error(fmt::format("cannot write {}", file.string()));
+  std::cout << "wrote " << file.string() << "\n";
+  return 0;
+}
+
+#if FZ_HAVE_PLUG_COMMAND
+void declare_plug(CLI::App& sub, CommandArgs& a) {
+  add_case(sub, a);
+  add_out(sub, a);
+  add_sets(sub, a);
+  add_force(sub, a);
+}
+int run_plug(const CommandArgs& a) { return run_plug_command(a.case_file, out_dir(a), a.force, a.sets); }
+#endif
+
+#if FZ_HAVE_BENCH_COMMAND
+void declare_bench(CLI::App& sub, CommandArgs&) {
+  sub.prefix_command();
+  sub.allow_extras();
+  sub.set_help_flag();  // `feedzone bench --help` is the benchmark's own
+}
+int run_bench(const CommandArgs& a) { return run_bench_command(a.rest); }
+#endif
+
+// The one table of commands, in the order --help lists them.
+std::span<const Command> commands() {
+  static const Command table[] = {
+      {"run", "Run a case: DEM (and what the case declares), results into the output folder", declare_run,
+       run_run},
+      {"check", "Validate a case file (and overrides) only; prints ok and the case hash", declare_check,
+       run_check},
+      {"schema", "Write the parameter reference (Markdown) generated from the schema", declare_schema,
+       run_schema},
+#if FZ_HAVE_PLUG_COMMAND
+      {"plug", "Run the plug model alone on a case", declare_plug, run_plug},
+#endif
+#if FZ_HAVE_BENCH_COMMAND
+      {"bench", "Benchmarks (arguments are passed on; see feedzone bench --help)", declare_bench, run_bench},
+#endif
+  };
+  return table;
+}
+
+void print_error_lines(const std::string& text) {
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (!line.empty()) std::cerr << "feedzone: error: " << line << "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+}
+
+}  // namespace
+
+std::filesystem::path default_out_dir(const std::filesystem::path& case_file) {
+  return std::filesystem::path("results") / case_file.stem();
+}
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"feedzone: DEM + plug model of the feed section of a single-screw extruder"};
+  app.name("feedzone");
+  app.set_version_flag("--version", fz::version, "Print the version and exit");
+  app.require_subcommand(1);
+
+  CommandArgs args;
+  std::vector<std::pair<CLI::App*, const Command*>> subs;
+  for (const auto& cmd : commands()) {
+    CLI::App* sub = app.add_subcommand(cmd.name, cmd.description);
+    cmd.declare(*sub, args);
+    subs.emplace_back(sub, &cmd);
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    print_error_lines(e.what());
+    std::cerr << "run 'feedzone --help' for usage\n";
+    return 2;
+  }
+
+  try {
+    for (const auto& [sub, cmd] : subs)
+      if (sub->parsed()) {
+        args.rest = sub->remaining();
+        return cmd->run(args);
+      }
+    return 2;
+  } catch (const InputError& e) {
+    for (const auto& line : e.errors()) print_error_lines(line);
+    return 2;
+  } catch (const std::exception& e) {
+    print_error_lines(e.what());
+    return 1;
+  }
+}
+
+}  // namespace fz::coupling
