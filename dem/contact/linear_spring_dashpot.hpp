@@ -16,6 +16,7 @@ struct LinearSpringDashpot {
     Real k = 375;     // normal stiffness [N/m]
     Real beta = 0.0;  // damping ratio from the restitution, see above
     Real k_t = 375;   // tangential stiffness [N/m]
+    bool no_attraction = true;  // clip the normal force at zero (LIGGGHTS limitForce on)
   };
   struct History {
     Vec3 t = Vec3::Zero();  // tangential spring force on i [N]
@@ -32,10 +33,11 @@ struct LinearSpringDashpot {
   }
 
   ContactResult evaluate(const ContactState& c, History& h, Real dt) const {
-    const Real vn = c.n.dot(c.v_rel);  // > 0: bodies separating
+    const Real vn = c.n.dot(c.v_rel);  // normal relative velocity, < 0 while approaching
     const Real damp = 2.0 * p.beta * std::sqrt(p.k * c.m_eff);
-    const Real fn = std::max(Real(0), p.k * c.overlap + damp * vn);  // limitForce: no attraction
-    const Real limit = c.mu * fn;
+    const Real fn_raw = p.k * c.overlap - damp * vn;
+    const Real fn = p.no_attraction ? std::max(Real(0), fn_raw) : fn_raw;
+    const Real limit = c.mu * std::abs(fn);
 
     // Spring rotated onto the current tangent plane with its magnitude kept, then loaded.
     Vec3 t = h.t - c.n * c.n.dot(h.t);
