@@ -17,6 +17,9 @@
 namespace fz::dem {
 
 namespace {
+// Below this many items a loop runs on one thread: a parallel region costs more than it saves.
+constexpr std::size_t kParallelMin = 512;
+
 // Lab point -> wall frame, and wall-frame vectors back to the lab.
 struct Frame {
   bool identity = true;
@@ -103,7 +106,7 @@ class KernelFor final : public ForceKernel {
     const Real mu = s.mu;
     std::uint64_t contacts = 0;
 
-#pragma omp parallel for schedule(static) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) reduction(+ : contacts) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 fi = mass[i] * g;
       Vec3 ti = Vec3::Zero();
@@ -141,7 +144,7 @@ class KernelFor final : public ForceKernel {
 
     const std::uint32_t* rv = list.rev_start.data();
     const std::uint32_t* rp = list.rev_pair.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t j = 0; j < n; ++j) {
       Vec3 fj = Vec3::Zero(), tj = Vec3::Zero();
       for (std::uint32_t k = rv[j]; k < rv[j + 1]; ++k) {
@@ -191,7 +194,7 @@ class KernelFor final : public ForceKernel {
     Vec3* sm = slot_m_.data();
     const std::size_t m = cw.size();
     std::uint64_t contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) reduction(+ : contacts) if (m > kParallelMin)
     for (std::size_t s = 0; s < m; ++s) {
       const std::uint32_t i = cw[s];
       const Real ri = p.radius[i];
@@ -254,6 +257,9 @@ const ContactLaw& System::law() const { return kernel_->law(); }
 ParticleId System::add_particle(const Vec3& x, const Vec3& v, Real radius, Real density) {
   const ParticleId pid = next_id_++;
   p_.add(pid, x, v, radius, density);
+  // Inserted clear of every other body: its force until the next evaluation is its weight. (A
+  // full re-evaluation here would advance every contact history a second time in this step.)
+  p_.f.back() = p_.mass.back() * s_.gravity;
   ++ledger_.inserted;
   lists_valid_ = false;
   return pid;
@@ -353,7 +359,7 @@ void System::compute_forces() {
 
 void System::kick(Real half_dt) {
   const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
     p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
@@ -361,11 +367,11 @@ void System::kick(Real half_dt) {
 }
 
 void System::step() {
-  if (!forces_valid_ || !lists_valid_) compute_forces();
+  if (!forces_valid_) compute_forces();  // first step only
   const Real dt = s_.dt;
   kick(0.5 * dt);
   const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) p_.x[i] += dt * p_.v[i];
   for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
   time_ += dt;

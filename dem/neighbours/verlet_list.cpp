@@ -18,10 +18,10 @@ void VerletList::build(const Particles& p, const CellGrid& grid, Real skin) {
   const int nt = omp_get_max_threads();
   std::vector<std::vector<std::uint32_t>> part(nt);
   std::vector<std::uint32_t> count(n, 0);
-#pragma omp parallel num_threads(nt)
+#pragma omp parallel num_threads(nt) if (n > 4096)
   {
-    const int t = omp_get_thread_num();
-    const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
+    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+    const std::size_t b = n * t / nth, e = n * (t + 1) / nth;
     auto& out = part[t];
     out.clear();
     std::vector<std::uint32_t> row;
@@ -73,7 +73,7 @@ bool VerletList::stale(const Particles& p, Real extra_motion) const {
   const Real lim2 = lim * lim;
   const std::size_t n = p.size();
   int any = 0;
-#pragma omp parallel for schedule(static) reduction(| : any)
+#pragma omp parallel for schedule(static) reduction(| : any) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) any |= (p.x[i] - x_build_[i]).squaredNorm() > lim2;
   return any != 0;
 }
