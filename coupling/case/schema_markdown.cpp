@@ -23,7 +23,8 @@ std::string schema_markdown() {
       "`--set section.key=value` (array elements: `--set walls[0].friction=0.5`), validated the same way.\n\n"
       "Ranges: `(a, b]` excludes a and includes b. For real[3] values the range applies to every component. "
       "A key marked *only when* applies only for the given value of another key of the same table; giving it "
-      "otherwise is an error.\n";
+      "otherwise is an error; \"required\" means required wherever the key applies. Unit `-`: "
+      "dimensionless, or not a quantity.\n";
   for (const auto& s : schema()) {
     md += fmt::format("\n## {}\n\n{}{}\n\n", s.array ? "[[" + s.name + "]]" : "[" + s.name + "]", s.doc,
                       s.array ? " An array of tables: repeat the header once per element; keys are "
@@ -39,7 +40,7 @@ std::string schema_markdown() {
           vals += (i ? " or `\"" : "`\"") + k.only_when->values[i] + "\"`";
         doc = fmt::format("*Only when {} = {}.* {}", k.only_when->key, vals, doc);
       }
-      const std::string unit = k.unit.empty() ? "1" : k.unit;
+      const std::string unit = k.unit.empty() ? "-" : k.unit;  // "-": dimensionless or no unit
       md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name(), to_string(k.type), cell(unit),
                         k.def ? fmt::format("`{}`", cell(format_value(*k.def, k.type))) : std::string("required"),
                         k.range.empty() ? std::string("any") : cell(k.range.describe()), cell(doc));
