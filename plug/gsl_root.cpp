@@ -60,7 +60,7 @@ double BrentRoot::solve(const std::function<double(double)>& f, double lo, doubl
       << f_hi << ")";
     throw InputError(m.str());
   }
-  Callback cb{&f};
+  Callback cb{&f, nullptr};
   gsl_function F{&trampoline, &cb};
   int status = gsl_root_fsolver_set(impl_->solver, &F, lo, hi);
   if (status != GSL_SUCCESS) throw SolverError(what + ": GSL root set-up failed", status, lo);

@@ -201,10 +201,10 @@ PlugSolution make_solution(const PlugInput& in, double G, Integration&& r) {
   }
   if (sol.open_discharge && G > sol.open_discharge->mass_flow) {
     sol.warnings.push_back(
-        "mass flow above the open-discharge output " +
+        "mass flow above the open-discharge output at the inlet " +
         fmt_num(sol.open_discharge->mass_flow * 3600.0) +
-        " kg/h: the pressure falls along the screw (the plug theory cannot carry this throughput "
-        "with a pressurised plug)");
+        " kg/h: the pressure falls from the inlet (the plug theory cannot carry this throughput "
+        "with a pressurised plug where the coefficients are those of the inlet)");
   }
   return sol;
 }
