@@ -1,0 +1,129 @@
+// Barrel with a feed opening: the rim's closest point against a brute force along each rim curve
+// (fine grid + golden section), no sampled barrel-face point closer than the answer, signs (open
+// side = inside the barrel or up the throat column), normals and the cheap reject.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "dem/walls/barrel.hpp"
+
+using fz::dem::Barrel;
+using fz::dem::BarrelParams;
+using fz::dem::Real;
+using fz::dem::Vec3;
+
+namespace {
+constexpr Real kPi = std::numbers::pi_v<Real>;
+constexpr Real kTol = 3e-9;
+
+template <class F>
+Real golden(F&& f, Real lo, Real hi, int iters) {
+  const Real g = 0.5 * (std::sqrt(5.0) - 1);
+  Real a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
+  for (int i = 0; i < iters; ++i) {
+    if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c); }
+    else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d); }
+  }
+  return std::min(fc, fd);
+}
+// min over s ∈ [0, 1] of |p − C(s)|: grid then golden around the best sample.
+template <class C>
+Real curve_min(const C& c, const Vec3& p) {
+  const int n = 400;
+  Real best = 1e300;
+  int bi = 0;
+  for (int i = 0; i <= n; ++i) {
+    const Real d = (p - c(Real(i) / n)).norm();
+    if (d < best) { best = d; bi = i; }
+  }
+  return std::min(best, golden([&](Real s) { return (p - c(s)).norm(); },
+                               std::max<Real>(0, (bi - 1.0) / n), std::min<Real>(1, (bi + 1.0) / n), 60));
+}
+
+BarrelParams table2_barrel() {
+  BarrelParams b;
+  b.radius = 0.0254;
+  b.has_opening = true;
+  b.opening_x = 0.03;
+  b.opening_length = 0.04;
+  b.opening_width = 0.036;
+  return b;
+}
+}  // namespace
+
+TEST(Barrel, NoOpening) {
+  BarrelParams prm;
+  prm.radius = 0.0254;
+  const Barrel b(prm);
+  const auto sp = b.closest(Vec3(0.1, 0.0, -0.02));
+  EXPECT_NEAR(sp.gap, 0.0054, 1e-15);
+  EXPECT_NEAR((sp.normal - Vec3(0, 0, 1)).norm(), 0, 1e-15);
+  EXPECT_EQ(b.patch_count(), 1);
+  EXPECT_FALSE(b.maybe_within(Vec3(0.1, 0.0, -0.02), 0.005));
+  EXPECT_TRUE(b.maybe_within(Vec3(0.1, 0.0, -0.021), 0.005));
+}
+
+TEST(Barrel, RimAndFaceAgainstBruteForce) {
+  const auto prm = table2_barrel();
+  const Barrel b(prm);
+  const Real R = prm.radius, hl = prm.opening_length / 2, hw = prm.opening_width / 2;
+  const Real ze = std::sqrt(R * R - hw * hw), the = std::acos(hw / R);
+  const Real xa = prm.opening_x - hl, xb = prm.opening_x + hl;
+  auto line = [&](Real y) { return [=](Real s) { return Vec3(xa + s * (xb - xa), y, ze); }; };
+  auto arc = [&](Real x) {
+    return [=](Real s) {
+      const Real th = the + s * (kPi - 2 * the);
+      return Vec3(x, R * std::cos(th), R * std::sin(th));
+    };
+  };
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<Real> U(0, 1);
+  Real max_err = 0;
+  int n_rim = 0;
+  for (int i = 0; i < 1500; ++i) {
+    // Around the opening: inside the barrel under it, on the rim, up the throat, beside it.
+    const Real x = prm.opening_x + (U(rng) - 0.5) * (prm.opening_length + 0.012);
+    const Real th = the - 0.3 + U(rng) * (kPi - 2 * the + 0.6);
+    const Real r = R + (U(rng) - 0.6) * 0.01;
+    Vec3 p(x, r * std::cos(th), r * std::sin(th));
+    if (i % 5 == 0) p.z() += 0.01 * U(rng);  // higher up the throat / beside it
+    const auto sp = b.closest(p);
+    const Real rim = std::min({curve_min(line(hw), p), curve_min(line(-hw), p),
+                               curve_min(arc(xa), p), curve_min(arc(xb), p)});
+    const Real rho = std::hypot(p.y(), p.z());
+    const Real pth = std::atan2(p.z(), p.y());
+    const bool proj_open = std::abs(x - prm.opening_x) < hl && pth > the && pth < kPi - the;
+    const Real expect = proj_open ? rim : std::min(rim, std::abs(R - rho));
+    const Real err = std::abs(std::abs(sp.gap) - expect);
+    max_err = std::max(max_err, err);
+    ASSERT_LT(err, kTol) << p.transpose() << " patch " << sp.patch;
+    n_rim += sp.patch != Barrel::kSurface;
+    // Sampled barrel-face points (outside the opening) are never closer than the answer.
+    for (int j = 0; j < 200; ++j) {
+      const Real sx = x + (U(rng) - 0.5) * 0.02, sth = pth + (U(rng) - 0.5) * 0.8;
+      const Vec3 q(sx, R * std::cos(sth), R * std::sin(sth));
+      const bool in_opening = std::abs(sx - prm.opening_x) < hl && std::abs(q.y()) < hw && q.z() > 0;
+      if (!in_opening) {
+        ASSERT_GE((p - q).norm(), std::abs(sp.gap) - 1e-12);
+      }
+    }
+    const bool open = rho < R || (std::abs(x - prm.opening_x) < hl && std::abs(p.y()) < hw && p.z() > 0);
+    ASSERT_EQ(sp.gap > 0, open) << p.transpose();
+    ASSERT_NEAR(sp.normal.norm(), 1, 1e-12);
+    for (Real cutoff : {0.5e-3, 2e-3})
+      if (std::abs(sp.gap) < cutoff) { ASSERT_TRUE(b.maybe_within(p, cutoff)) << p.transpose(); }
+  }
+  std::printf("[barrel] 1500 points (%d on the rim): max |gap - brute| = %.3e m\n", n_rim, max_err);
+  EXPECT_GT(n_rim, 300);
+}
+
+TEST(Barrel, UnderTheOpeningSeesOnlyTheRim) {
+  const Barrel b(table2_barrel());
+  // Straight under the opening's centre, 5 mm below the barrel surface: nearest is a rim line.
+  const auto sp = b.closest(Vec3(0.03, 0.0, 0.0204));
+  EXPECT_GT(sp.gap, 0.0054);
+  EXPECT_TRUE(sp.patch == Barrel::kRimLinePlusY || sp.patch == Barrel::kRimLineMinusY);
+  EXPECT_THROW(Barrel(BarrelParams{0.0254, true, 0, 0.04, 0.06}), std::invalid_argument);
+}
