@@ -1,0 +1,107 @@
+// HopperThroat: closest point against a brute force (dense grid on each wall region, masked by the
+// barrel arc, plus golden refinement along every boundary curve), signs, normals, cheap reject.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "dem/walls/hopper_throat.hpp"
+
+using fz::dem::HopperThroat;
+using fz::dem::HopperThroatParams;
+using fz::dem::Real;
+using fz::dem::Vec3;
+
+namespace {
+constexpr Real kPi = std::numbers::pi_v<Real>;
+
+template <class F>
+Real golden(F&& f, Real lo, Real hi, int iters) {
+  const Real g = 0.5 * (std::sqrt(5.0) - 1);
+  Real a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
+  for (int i = 0; i < iters; ++i) {
+    if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c); }
+    else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d); }
+  }
+  return std::min(fc, fd);
+}
+template <class C>
+Real curve_min(const C& c, const Vec3& p) {
+  const int n = 200;
+  Real best = 1e300;
+  int bi = 0;
+  for (int i = 0; i <= n; ++i) {
+    const Real d = (p - c(Real(i) / n)).norm();
+    if (d < best) { best = d; bi = i; }
+  }
+  return std::min(best, golden([&](Real s) { return (p - c(s)).norm(); },
+                               std::max<Real>(0, (bi - 1.0) / n), std::min<Real>(1, (bi + 1.0) / n), 60));
+}
+}  // namespace
+
+TEST(HopperThroat, AgainstBruteForce) {
+  const HopperThroatParams prm{0.0254, 0.03, 0.04, 0.036, 0.06};
+  const HopperThroat h(prm);
+  const Real R = prm.barrel_radius, hl = prm.length / 2, hw = prm.width / 2, zt = prm.z_top;
+  const Real ze = std::sqrt(R * R - hw * hw), the = std::acos(hw / R);
+  const Real xa = prm.x - hl, xb = prm.x + hl;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<Real> U(0, 1);
+  Real max_err = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Vec3 p(prm.x + (U(rng) - 0.5) * (prm.length + 0.01), (U(rng) - 0.5) * (prm.width + 0.01),
+                 ze - 0.006 + U(rng) * (zt - ze + 0.012));
+    const auto sp = h.closest(p);
+    Real bf = 1e300;
+    // Faces: exact projection if inside the region (a plane's nearest point), else the boundary.
+    for (Real x : {xa, xb}) {
+      const bool in = std::abs(p.y()) <= hw && p.z() <= zt && p.y() * p.y() + p.z() * p.z() >= R * R;
+      if (in) bf = std::min(bf, std::abs(p.x() - x));
+      bf = std::min(bf, curve_min([&](Real s) { return Vec3(x, -hw + s * 2 * hw, zt); }, p));
+      for (Real y : {-hw, hw})
+        bf = std::min(bf, curve_min([&](Real s) { return Vec3(x, y, ze + s * (zt - ze)); }, p));
+      bf = std::min(bf, curve_min([&](Real s) {
+        const Real th = the + s * (kPi - 2 * the);
+        return Vec3(x, R * std::cos(th), R * std::sin(th));
+      }, p));
+    }
+    for (Real y : {-hw, hw}) {
+      if (std::abs(p.x() - prm.x) <= hl && p.z() >= ze && p.z() <= zt) bf = std::min(bf, std::abs(p.y() - y));
+      for (Real z : {ze, zt})
+        bf = std::min(bf, curve_min([&](Real s) { return Vec3(xa + s * (xb - xa), y, z); }, p));
+    }
+    // and no sampled face point is closer (checks the region masks)
+    for (int j = 0; j < 100; ++j) {
+      const Real s = U(rng), t = U(rng);
+      const Vec3 qx(j % 2 ? xa : xb, -hw + 2 * hw * s, ze + (zt - ze) * t);
+      if (qx.y() * qx.y() + qx.z() * qx.z() >= R * R) {
+        ASSERT_GE((p - qx).norm(), std::abs(sp.gap) - 1e-12);
+      }
+      const Vec3 qy(xa + (xb - xa) * s, j % 2 ? hw : -hw, ze + (zt - ze) * t);
+      ASSERT_GE((p - qy).norm(), std::abs(sp.gap) - 1e-12);
+    }
+    const Real err = std::abs(std::abs(sp.gap) - bf);
+    max_err = std::max(max_err, err);
+    ASSERT_LT(err, 3e-9) << p.transpose() << " patch " << sp.patch;
+    const bool open = (std::abs(p.x() - prm.x) < hl && std::abs(p.y()) < hw) ||
+                      std::hypot(p.y(), p.z()) < R;
+    ASSERT_EQ(sp.gap >= 0, open) << p.transpose();
+    ASSERT_NEAR(sp.normal.norm(), 1, 1e-12);
+    for (Real cutoff : {0.5e-3, 2e-3})
+      if (std::abs(sp.gap) < cutoff) { ASSERT_TRUE(h.maybe_within(p, cutoff)) << p.transpose(); }
+  }
+  std::printf("[throat] 1500 points: max |gap - brute| = %.3e m\n", max_err);
+}
+
+TEST(HopperThroat, WallNormalsPointIntoTheThroat) {
+  const HopperThroat h({0.0254, 0.03, 0.04, 0.036, 0.06});
+  auto sp = h.closest(Vec3(0.012, 0.0, 0.04));
+  EXPECT_NEAR(sp.gap, 0.002, 1e-15);
+  EXPECT_EQ(sp.patch, HopperThroat::kUpstreamWall);
+  EXPECT_NEAR((sp.normal - Vec3(1, 0, 0)).norm(), 0, 1e-15);
+  sp = h.closest(Vec3(0.03, 0.0175, 0.04));
+  EXPECT_EQ(sp.patch, HopperThroat::kPlusYWall);
+  EXPECT_NEAR((sp.normal - Vec3(0, -1, 0)).norm(), 0, 1e-15);
+  EXPECT_FALSE(h.maybe_within(Vec3(0.03, 0.0, 0.04), 0.005));
+}
