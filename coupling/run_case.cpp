@@ -6,6 +6,8 @@
 
 namespace fz::coupling {
 
-int run_case(const Case&, const RunOptions&) { throw std::runtime_error("run: not implemented yet"); }
+int run_case(const Case&, const RunOptions&) {
+  throw std::runtime_error("run: not implemented yet");
+}
 
 }  // namespace fz::coupling

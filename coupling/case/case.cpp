@@ -3,6 +3,7 @@
 #include "coupling/case/case.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@
 #include <limits>
 #include <regex>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace fz::coupling {
 
@@ -85,33 +85,50 @@ void sort_by_line(std::vector<std::string>& errors) {
     if (std::regex_search(e, m, re)) return std::stol(m[1]);
     return std::numeric_limits<long>::max();
   };
-  std::stable_sort(errors.begin(), errors.end(),
-                   [&](const std::string& a, const std::string& b) { return line_of(a) < line_of(b); });
+  std::stable_sort(errors.begin(), errors.end(), [&](const std::string& a, const std::string& b) {
+    return line_of(a) < line_of(b);
+  });
 }
 
 std::string node_kind(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
 std::string expected_text(const KeySpec& spec) {
   switch (spec.type) {
-    case ValueType::Real: return "a real number";
-    case ValueType::Integer: return "an integer";
-    case ValueType::Boolean: return "true or false";
-    case ValueType::String: return "a string";
-    case ValueType::RealVector3: return "an array of 3 real numbers";
-    case ValueType::RealList: return "an array of real numbers";
+    case ValueType::Real:
+      return "a real number";
+    case ValueType::Integer:
+      return "an integer";
+    case ValueType::Boolean:
+      return "true or false";
+    case ValueType::String:
+      return "a string";
+    case ValueType::RealVector3:
+      return "an array of 3 real numbers";
+    case ValueType::RealList:
+      return "an array of real numbers";
   }
   return "?";
 }
@@ -137,9 +154,9 @@ struct Given {
 };
 
 struct Override {
-  std::string key;  // "contact.restitution", "walls[1].radius"
-  std::string text; // the whole "k=v" as given
-  toml::table doc;  // holds the parsed value as doc["v"]
+  std::string key;   // "contact.restitution", "walls[1].radius"
+  std::string text;  // the whole "k=v" as given
+  toml::table doc;   // holds the parsed value as doc["v"]
 };
 
 }  // namespace
@@ -174,15 +191,18 @@ std::string CaseBuilder::suggest_key(const SectionSpec& section, std::string_vie
   std::vector<std::string> names;
   for (const auto& k : section.keys) names.push_back(k.name());
   if (auto best = closest(name, names); !best.empty())
-    return fmt::format(" (did you mean {}{}?)", section.array ? section.name + "[]." : section.name + ".",
-                       best);
+    return fmt::format(" (did you mean {}{}?)",
+                       section.array ? section.name + "[]." : section.name + ".", best);
   for (const auto& s : schema())
-    if (find_key(s, name)) return fmt::format(" (did you mean {}{}.{}?)", s.name, s.array ? "[]" : "", name);
+    if (find_key(s, name))
+      return fmt::format(" (did you mean {}{}.{}?)", s.name, s.array ? "[]" : "", name);
   return "";
 }
 
-void CaseBuilder::parse_overrides(const toml::table& root, const std::vector<std::string>& overrides) {
-  static const std::regex lhs_re(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)(\[([0-9]+)\])?\.([A-Za-z_][A-Za-z0-9_]*)\s*$)");
+void CaseBuilder::parse_overrides(const toml::table& root,
+                                  const std::vector<std::string>& overrides) {
+  static const std::regex lhs_re(
+      R"(^\s*([A-Za-z_][A-Za-z0-9_]*)(\[([0-9]+)\])?\.([A-Za-z_][A-Za-z0-9_]*)\s*$)");
   for (const auto& text : overrides) {
     const std::string here = fmt::format("{}: --set {}", file_, text);
     const auto eq = text.find('=');
@@ -194,7 +214,8 @@ void CaseBuilder::parse_overrides(const toml::table& root, const std::vector<std
     std::string rhs = text.substr(eq + 1);
     std::smatch m;
     if (!std::regex_match(lhs, m, lhs_re)) {
-      error(fmt::format("{}: '{}' is not a key of the form section.key or array[index].key", here, lhs));
+      error(fmt::format("{}: '{}' is not a key of the form section.key or array[index].key", here,
+                        lhs));
       continue;
     }
     const std::string sec = m[1], name = m[4];
@@ -215,16 +236,16 @@ void CaseBuilder::parse_overrides(const toml::table& root, const std::vector<std
     std::string key = sec + "." + name;
     if (section->array) {
       if (!m[3].matched) {
-        error(fmt::format("{}: [[{}]] is an array of tables; address one element, e.g. {}[0].{}", here, sec,
-                          sec, name));
+        error(fmt::format("{}: [[{}]] is an array of tables; address one element, e.g. {}[0].{}",
+                          here, sec, sec, name));
         continue;
       }
       const std::size_t index = std::stoul(m[3]);
       const auto* arr = root.get_as<toml::array>(sec);
       const std::size_t n = arr ? arr->size() : 0;
       if (index >= n) {
-        error(fmt::format("{}: {}[{}] does not exist (the case has {} [[{}]] table{})", here, sec, index, n, sec,
-                          n == 1 ? "" : "s"));
+        error(fmt::format("{}: {}[{}] does not exist (the case has {} [[{}]] table{})", here, sec,
+                          index, n, sec, n == 1 ? "" : "s"));
         continue;
       }
       key = fmt::format("{}[{}].{}", sec, index, name);
@@ -237,12 +258,13 @@ void CaseBuilder::parse_overrides(const toml::table& root, const std::vector<std
       ov.doc = toml::parse("v = " + rhs, std::string_view{"--set"});
       if (ov.doc.size() != 1 || !ov.doc.get("v")) throw std::runtime_error("more than one value");
     } catch (const std::exception& e) {
-      if (spec->type == ValueType::String) {  // a bare word for a string key: --set contact.law=linear
+      if (spec->type ==
+          ValueType::String) {  // a bare word for a string key: --set contact.law=linear
         ov.doc = toml::table{};
         ov.doc.insert("v", rhs);
       } else {
-        error(fmt::format("{}: value '{}' for {} is not a TOML value; expected {} ({})", here, rhs, key,
-                          expected_text(*spec), spec_summary(*spec)));
+        error(fmt::format("{}: value '{}' for {} is not a TOML value; expected {} ({})", here, rhs,
+                          key, expected_text(*spec), spec_summary(*spec)));
         continue;
       }
     }
@@ -262,8 +284,8 @@ void CaseBuilder::validate(const toml::table& root) {
           hint = fmt::format(" (did you mean {}{}.{}?)", s.name, s.array ? "[]" : "", name);
           break;
         }
-      error(fmt::format("{}: unknown key {}: keys belong in a section such as [run]{}", at(k.source().begin),
-                        name, hint));
+      error(fmt::format("{}: unknown key {}: keys belong in a section such as [run]{}",
+                        at(k.source().begin), name, hint));
       continue;
     }
     std::vector<std::string> names;
@@ -282,8 +304,8 @@ void CaseBuilder::validate(const toml::table& root) {
     if (section.array) {
       std::size_t n = 0;
       if (node && !node->is_array_of_tables()) {
-        error(fmt::format("{}: {} must be an array of tables: write [[{}]] before each element", at(pos),
-                          section.name, section.name));
+        error(fmt::format("{}: {} must be an array of tables: write [[{}]] before each element",
+                          at(pos), section.name, section.name));
       } else if (node) {
         const auto& arr = *node->as_array();
         n = arr.size();
@@ -300,16 +322,18 @@ void CaseBuilder::validate(const toml::table& root) {
     } else {
       const toml::table* tbl = nullptr;
       if (node && !node->is_table()) {
-        error(fmt::format("{}: {} must be a table: write [{}] and its keys below it", at(pos), section.name,
-                          section.name));
+        error(fmt::format("{}: {} must be a table: write [{}] and its keys below it", at(pos),
+                          section.name, section.name));
         continue;
       }
       tbl = node ? node->as_table() : nullptr;
       bool overridden = false;
       for (const auto& [key, ov] : overrides_)
         if (key.starts_with(section.name + ".")) overridden = true;
-      if (tbl) c_.sections_[section.name] = at(pos);
-      else if (overridden) c_.sections_[section.name] = "--set";
+      if (tbl)
+        c_.sections_[section.name] = at(pos);
+      else if (overridden)
+        c_.sections_[section.name] = "--set";
       if (section.optional && !tbl && !overridden) continue;
       validate_table(section, tbl, section.name + ".", tbl ? at(pos) : file_, std::nullopt);
     }
@@ -321,22 +345,25 @@ void CaseBuilder::validate(const toml::table& root) {
   for (const auto& section : schema()) {
     const std::size_t n = section.array ? c_.counts_[section.name] : 1;
     for (std::size_t i = 0; i < n; ++i) {
-      const std::string prefix = section.array ? fmt::format("{}[{}].", section.name, i) : section.name + ".";
+      const std::string prefix =
+          section.array ? fmt::format("{}[{}].", section.name, i) : section.name + ".";
       for (const auto& spec : section.keys)
         if (c_.entries_.contains(prefix + spec.name())) c_.order_.push_back(prefix + spec.name());
     }
   }
 }
 
-void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* tbl, const std::string& prefix,
-                                 const std::string& table_where, std::optional<std::size_t> index) {
+void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* tbl,
+                                 const std::string& prefix, const std::string& table_where,
+                                 std::optional<std::size_t> index) {
   std::map<std::string, toml::source_position, std::less<>> key_pos;
   if (tbl)
     for (auto&& [k, v] : *tbl) {
       const std::string name(k.str());
       key_pos[name] = k.source().begin;
       if (!find_key(section, name))
-        error(fmt::format("{}: unknown key {}{}{}", at(k.source().begin), prefix, name, suggest_key(section, name)));
+        error(fmt::format("{}: unknown key {}{}{}", at(k.source().begin), prefix, name,
+                          suggest_key(section, name)));
     }
 
   // Unconditional keys first, so that conditions can be evaluated on resolved values.
@@ -364,9 +391,10 @@ void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* 
           if (g.node) {
             std::string list;
             for (std::size_t i = 0; i < allowed.size(); ++i)
-              list += (i ? (i + 1 == allowed.size() ? " or \"" : ", \"") : "\"") + allowed[i] + "\"";
-            error(fmt::format("{}: {} is given but applies only when {} is {} (here it is \"{}\")", g.error_where,
-                              full, cond_key, list, actual));
+              list +=
+                  (i ? (i + 1 == allowed.size() ? " or \"" : ", \"") : "\"") + allowed[i] + "\"";
+            error(fmt::format("{}: {} is given but applies only when {} is {} (here it is \"{}\")",
+                              g.error_where, full, cond_key, list, actual));
           }
           continue;
         }
@@ -376,12 +404,13 @@ void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* 
         if (spec.def) {
           Value v = *spec.def;
           if (auto* s = std::get_if<std::string>(&v); s && index) {
-            if (auto p = s->find("<i>"); p != std::string::npos) s->replace(p, 3, std::to_string(*index));
+            if (auto p = s->find("<i>"); p != std::string::npos)
+              s->replace(p, 3, std::to_string(*index));
           }
           c_.entries_[full] = Case::Entry{&spec, std::move(v), "default", false};
         } else {
-          error(fmt::format("{}: missing required key {} ({}): {}", table_where, full, spec_summary(spec),
-                            spec.doc));
+          error(fmt::format("{}: missing required key {} ({}): {}", table_where, full,
+                            spec_summary(spec), spec.doc));
         }
         continue;
       }
@@ -393,17 +422,18 @@ void CaseBuilder::accept(const KeySpec& spec, const std::string& full, const Giv
   const toml::node& n = *g.node;
   const std::string shown = node_text(n);
   auto wrong_type = [&] {
-    error(fmt::format("{}: {} = {} has the wrong type: expected {}, got {} ({})", g.error_where, full, shown,
-                      expected_text(spec), node_kind(n), spec_summary(spec)));
+    error(fmt::format("{}: {} = {} has the wrong type: expected {}, got {} ({})", g.error_where,
+                      full, shown, expected_text(spec), node_kind(n), spec_summary(spec)));
   };
   auto check_number = [&](double x, const std::string& what) {
     if (!std::isfinite(x)) {
-      error(fmt::format("{}: {} = {} must be finite ({})", g.error_where, what, shown, spec_summary(spec)));
+      error(fmt::format("{}: {} = {} must be finite ({})", g.error_where, what, shown,
+                        spec_summary(spec)));
       return false;
     }
     if (!spec.range.empty() && spec.range.allowed.empty() && !spec.range.contains(x)) {
-      error(fmt::format("{}: {} = {} {}", g.error_where, what, what == full ? shown : fmt::format("{}", x),
-                        out_of_range(spec.range)));
+      error(fmt::format("{}: {} = {} {}", g.error_where, what,
+                        what == full ? shown : fmt::format("{}", x), out_of_range(spec.range)));
       return false;
     }
     return true;
@@ -435,9 +465,11 @@ void CaseBuilder::accept(const KeySpec& spec, const std::string& full, const Giv
       auto s = n.as_string();
       if (!s) return wrong_type();
       const auto& allowed = spec.range.allowed;
-      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
+      if (!allowed.empty() &&
+          std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
         const auto best = closest(s->get(), allowed);
-        error(fmt::format("{}: {} = {} is not one of {}{}", g.error_where, full, shown, spec.range.describe(),
+        error(fmt::format("{}: {} = {} is not one of {}{}", g.error_where, full, shown,
+                          spec.range.describe(),
                           best.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", best)));
         return;
       }
@@ -475,7 +507,8 @@ Case Case::load(const std::filesystem::path& file, const std::vector<std::string
   try {
     root = toml::parse(buf.str(), name);
   } catch (const toml::parse_error& e) {
-    throw InputError({fmt::format("{}: TOML syntax error: {}", position(name, e.source().begin), e.description())});
+    throw InputError({fmt::format("{}: TOML syntax error: {}", position(name, e.source().begin),
+                                  e.description())});
   }
 
   std::vector<std::string> errors;
@@ -492,9 +525,10 @@ Case Case::load(const std::filesystem::path& file, const std::vector<std::string
 const Case::Entry& Case::entry(std::string_view key, const char* getter) const {
   auto it = entries_.find(key);
   if (it == entries_.end())
-    throw std::logic_error(fmt::format("Case::{}(\"{}\"): no such key in this case (not declared in the schema, "
-                                       "index out of range, or the key does not apply here)",
-                                       getter, key));
+    throw std::logic_error(
+        fmt::format("Case::{}(\"{}\"): no such key in this case (not declared in the schema, "
+                    "index out of range, or the key does not apply here)",
+                    getter, key));
   return it->second;
 }
 
@@ -511,17 +545,22 @@ double Case::real(std::string_view key) const {
   return typed<double>(e, key, "real");
 }
 
-std::int64_t Case::integer(std::string_view key) const { return typed<std::int64_t>(entry(key, "integer"), key, "integer"); }
+std::int64_t Case::integer(std::string_view key) const {
+  return typed<std::int64_t>(entry(key, "integer"), key, "integer");
+}
 
 bool Case::flag(std::string_view key) const { return typed<bool>(entry(key, "flag"), key, "flag"); }
 
-const std::string& Case::text(std::string_view key) const { return typed<std::string>(entry(key, "text"), key, "text"); }
+const std::string& Case::text(std::string_view key) const {
+  return typed<std::string>(entry(key, "text"), key, "text");
+}
 
 fz::dem::Vec3 Case::vec3(std::string_view key) const {
   const auto& e = entry(key, "vec3");
   const auto& v = typed<std::vector<double>>(e, key, "vec3");
   if (e.spec->type != ValueType::RealVector3)
-    throw std::logic_error(fmt::format("Case::vec3(\"{}\"): the key is of type {}", key, to_string(e.spec->type)));
+    throw std::logic_error(
+        fmt::format("Case::vec3(\"{}\"): the key is of type {}", key, to_string(e.spec->type)));
   return {v[0], v[1], v[2]};
 }
 
@@ -540,7 +579,8 @@ bool Case::has(std::string_view key) const { return entries_.contains(key); }
 std::size_t Case::count(std::string_view array) const {
   const SectionSpec* s = find_section(array);
   if (!s || !s->array)
-    throw std::logic_error(fmt::format("Case::count(\"{}\"): not an array-of-tables section", array));
+    throw std::logic_error(
+        fmt::format("Case::count(\"{}\"): not an array-of-tables section", array));
   auto it = counts_.find(array);
   return it == counts_.end() ? 0 : it->second;
 }

@@ -30,10 +30,12 @@ class Case {
  public:
   // Reads, merges overrides ("section.key=value" or "walls[1].radius=value", value parsed as a
   // TOML value; a bare word is accepted for a string key) and validates. Throws InputError.
-  static Case load(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+  static Case load(const std::filesystem::path& file,
+                   const std::vector<std::string>& overrides = {});
 
   // Typed getters. key is "section.name" or "walls[2].name". Asking for a key that is not declared
-  // in the schema, does not apply here, or has another type is a programming error: std::logic_error.
+  // in the schema, does not apply here, or has another type is a programming error:
+  // std::logic_error.
   double real(std::string_view key) const;  // also reads an Integer key
   std::int64_t integer(std::string_view key) const;
   bool flag(std::string_view key) const;
@@ -68,7 +70,7 @@ class Case {
   const Entry& entry(std::string_view key, const char* getter) const;
 
   std::filesystem::path file_;
-  std::vector<std::string> order_;           // canonical key order, "walls[0].type", ...
+  std::vector<std::string> order_;  // canonical key order, "walls[0].type", ...
   std::map<std::string, Entry, std::less<>> entries_;
   std::map<std::string, std::string, std::less<>> sections_;  // declared section -> where
   std::map<std::string, std::size_t, std::less<>> counts_;    // array section -> element count

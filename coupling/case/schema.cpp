@@ -3,8 +3,9 @@
 // `SectionSpec <name>_section()`, then add its declaration and one row to the table below.
 #include "coupling/case/schema.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace fz::coupling {
 
@@ -18,13 +19,8 @@ SectionSpec output_section();
 
 const std::vector<SectionSpec>& schema() {
   static const std::vector<SectionSpec> table = {
-      run_section(),
-      particles_section(),
-      insert_section(),
-      contact_section(),
-      neighbours_section(),
-      walls_section(),
-      output_section(),
+      run_section(),        particles_section(), insert_section(), contact_section(),
+      neighbours_section(), walls_section(),     output_section(),
   };
   return table;
 }
@@ -68,13 +64,12 @@ static std::string number(double x) {
 std::string Range::describe() const {
   if (!allowed.empty()) {
     std::string out;
-    for (std::size_t i = 0; i < allowed.size(); ++i)
-      out += (i ? ", \"" : "\"") + allowed[i] + "\"";
+    for (std::size_t i = 0; i < allowed.size(); ++i) out += (i ? ", \"" : "\"") + allowed[i] + "\"";
     return out;
   }
   if (min && max)
-    return fmt::format("{}{}, {}{}", min->closed ? '[' : '(', number(min->value), number(max->value),
-                       max->closed ? ']' : ')');
+    return fmt::format("{}{}, {}{}", min->closed ? '[' : '(', number(min->value),
+                       number(max->value), max->closed ? ']' : ')');
   if (min) return fmt::format("{} {}", min->closed ? ">=" : ">", number(min->value));
   if (max) return fmt::format("{} {}", max->closed ? "<=" : "<", number(max->value));
   return "any";
@@ -82,17 +77,24 @@ std::string Range::describe() const {
 
 std::string to_string(ValueType t) {
   switch (t) {
-    case ValueType::Real: return "real";
-    case ValueType::Integer: return "integer";
-    case ValueType::Boolean: return "boolean";
-    case ValueType::String: return "string";
-    case ValueType::RealVector3: return "real[3]";
-    case ValueType::RealList: return "real[]";
+    case ValueType::Real:
+      return "real";
+    case ValueType::Integer:
+      return "integer";
+    case ValueType::Boolean:
+      return "boolean";
+    case ValueType::String:
+      return "string";
+    case ValueType::RealVector3:
+      return "real[3]";
+    case ValueType::RealList:
+      return "real[]";
   }
   return "?";
 }
 
-// TOML spelling of a float: always with a '.', an exponent, or inf/nan, so it reads back as a float.
+// TOML spelling of a float: always with a '.', an exponent, or inf/nan, so it reads back as a
+// float.
 static std::string toml_real(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
@@ -105,11 +107,21 @@ static std::string toml_string(const std::string& s) {
   std::string out = "\"";
   for (char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(ch) < 0x20)
           out += fmt::format("\\u{:04X}", static_cast<unsigned>(static_cast<unsigned char>(ch)));

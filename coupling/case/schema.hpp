@@ -35,12 +35,14 @@ struct Range {
   std::vector<std::string> allowed{};
 
   static Range any() { return {}; }
-  static Range above(double lo) { return {Bound{lo, false}, std::nullopt, {}}; }     // (lo, inf)
-  static Range at_least(double lo) { return {Bound{lo, true}, std::nullopt, {}}; }   // [lo, inf)
+  static Range above(double lo) { return {Bound{lo, false}, std::nullopt, {}}; }    // (lo, inf)
+  static Range at_least(double lo) { return {Bound{lo, true}, std::nullopt, {}}; }  // [lo, inf)
   static Range open_closed(double lo, double hi) { return {Bound{lo, false}, Bound{hi, true}, {}}; }
   static Range closed(double lo, double hi) { return {Bound{lo, true}, Bound{hi, true}, {}}; }
   static Range closed_open(double lo, double hi) { return {Bound{lo, true}, Bound{hi, false}, {}}; }
-  static Range one_of(std::vector<std::string> values) { return {std::nullopt, std::nullopt, std::move(values)}; }
+  static Range one_of(std::vector<std::string> values) {
+    return {std::nullopt, std::nullopt, std::move(values)};
+  }
 
   bool empty() const { return !min && !max && allowed.empty(); }
   bool contains(double x) const;
@@ -56,9 +58,9 @@ struct Condition {
 struct KeySpec {
   std::string key{};  // "section.name", or "walls[].radius" for a key of an array of tables
   ValueType type = ValueType::Real;
-  std::string unit{};        // SI unit, "" for dimensionless, "-" for strings and flags
-  std::optional<Value> def{};// nullopt = required (where the key applies). A String default may
-                             // contain "<i>", replaced by the array element's index.
+  std::string unit{};          // SI unit, "" for dimensionless, "-" for strings and flags
+  std::optional<Value> def{};  // nullopt = required (where the key applies). A String default may
+                               // contain "<i>", replaced by the array element's index.
   Range range{};
   std::string doc{};
   std::optional<Condition> only_when{};  // nullopt = always applies
@@ -72,9 +74,9 @@ struct KeySpec {
 using CrossCheck = void (*)(const Case& c, std::vector<std::string>& errors);
 
 struct SectionSpec {
-  std::string name{};   // "run", "walls"
-  bool array = false;   // [[walls]]: an array of tables, element keys read "walls[2].radius"
-  bool optional = false;// an absent optional section resolves nothing (Case::declared is false)
+  std::string name{};     // "run", "walls"
+  bool array = false;     // [[walls]]: an array of tables, element keys read "walls[2].radius"
+  bool optional = false;  // an absent optional section resolves nothing (Case::declared is false)
   std::string doc{};
   std::vector<KeySpec> keys{};
   std::vector<CrossCheck> checks{};
@@ -88,7 +90,8 @@ const SectionSpec* find_section(std::string_view name);
 const KeySpec* find_key(const SectionSpec& section, std::string_view name);
 
 std::string to_string(ValueType t);
-std::string format_value(const Value& v, ValueType t);  // TOML spelling: 1.0, 3, true, "box", [0.0, 0.0, -9.81]
+std::string format_value(const Value& v,
+                         ValueType t);  // TOML spelling: 1.0, 3, true, "box", [0.0, 0.0, -9.81]
 
 // The parameter reference in Markdown: one table per section (key, type, unit, default or
 // "required", allowed range, doc).

@@ -2,9 +2,9 @@
 // a one-line description, the function that declares its options and the one that runs it.
 #include "coupling/cli/cli.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
 #include <span>
@@ -24,8 +24,8 @@
 // TODO: coupling/plug_command.hpp is being written; `feedzone plug` is registered once it exists
 // (touch this file to rebuild). Its declaration, for reference:
 namespace fz::coupling {
-int run_plug_command(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, bool force,
-                     const std::vector<std::string>& overrides);
+int run_plug_command(const std::filesystem::path& case_file, const std::filesystem::path& out_dir,
+                     bool force, const std::vector<std::string>& overrides);
 }
 #define FZ_HAVE_PLUG_COMMAND 0
 #endif
@@ -67,7 +67,8 @@ void add_case(CLI::App& sub, CommandArgs& a) {
   sub.add_option("CASE", a.case_file, "Case file (TOML)")->required();
 }
 void add_sets(CLI::App& sub, CommandArgs& a) {
-  sub.add_option("--set", a.sets, "Override a key: section.key=value (repeatable), validated like the file")
+  sub.add_option("--set", a.sets,
+                 "Override a key: section.key=value (repeatable), validated like the file")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
 }
@@ -115,7 +116,8 @@ void declare_schema(CLI::App& sub, CommandArgs& a) {
   sub.add_option("--out", a.out, "Output file (default docs/parameters.md)");
 }
 int run_schema(const CommandArgs& a) {
-  const std::filesystem::path file = a.out.empty() ? std::filesystem::path("docs/parameters.md") : std::filesystem::path(a.out);
+  const std::filesystem::path file =
+      a.out.empty() ? std::filesystem::path("docs/parameters.md") : std::filesystem::path(a.out);
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << schema_markdown();
@@ -132,7 +134,9 @@ void declare_plug(CLI::App& sub, CommandArgs& a) {
   add_sets(sub, a);
   add_force(sub, a);
 }
-int run_plug(const CommandArgs& a) { return run_plug_command(a.case_file, out_dir(a), a.force, a.sets); }
+int run_plug(const CommandArgs& a) {
+  return run_plug_command(a.case_file, out_dir(a), a.force, a.sets);
+}
 #endif
 
 #if FZ_HAVE_BENCH_COMMAND
@@ -147,17 +151,18 @@ int run_bench(const CommandArgs& a) { return run_bench_command(a.rest); }
 // The one table of commands, in the order --help lists them.
 std::span<const Command> commands() {
   static const Command table[] = {
-      {"run", "Run a case: DEM (and what the case declares), results into the output folder", declare_run,
-       run_run},
-      {"check", "Validate a case file (and overrides) only; prints ok and the case hash", declare_check,
-       run_check},
-      {"schema", "Write the parameter reference (Markdown) generated from the schema", declare_schema,
-       run_schema},
+    {"run", "Run a case: DEM (and what the case declares), results into the output folder",
+     declare_run, run_run},
+    {"check", "Validate a case file (and overrides) only; prints ok and the case hash",
+     declare_check, run_check},
+    {"schema", "Write the parameter reference (Markdown) generated from the schema", declare_schema,
+     run_schema},
 #if FZ_HAVE_PLUG_COMMAND
-      {"plug", "Run the plug model alone on a case", declare_plug, run_plug},
+    {"plug", "Run the plug model alone on a case", declare_plug, run_plug},
 #endif
 #if FZ_HAVE_BENCH_COMMAND
-      {"bench", "Benchmarks (arguments are passed on; see feedzone bench --help)", declare_bench, run_bench},
+    {"bench", "Benchmarks (arguments are passed on; see feedzone bench --help)", declare_bench,
+     run_bench},
 #endif
   };
   return table;
@@ -167,7 +172,8 @@ void print_error_lines(const std::string& text) {
   std::size_t start = 0;
   while (start <= text.size()) {
     const auto end = text.find('\n', start);
-    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string line =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     if (!line.empty()) std::cerr << "feedzone: error: " << line << "\n";
     if (end == std::string::npos) break;
     start = end + 1;

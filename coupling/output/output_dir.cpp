@@ -29,16 +29,18 @@ void OutputDir::check(const fs::path& dir, bool force) {
   if (force) return;
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw InputError({fmt::format("{}: the output path exists and is not a folder; choose another --out",
-                                  dir.string())});
+    throw InputError({fmt::format(
+        "{}: the output path exists and is not a folder; choose another --out", dir.string())});
   if (is_nonempty(dir))
-    throw InputError({fmt::format("{}: the output folder exists and is not empty; use --force to replace it "
-                                  "or --out to choose another",
-                                  dir.string())});
+    throw InputError(
+        {fmt::format("{}: the output folder exists and is not empty; use --force to replace it "
+                     "or --out to choose another",
+                     dir.string())});
   if (is_nonempty(staging_path(dir)))
-    throw InputError({fmt::format("{}: the partial results of an earlier run are there; move them away or use "
-                                  "--force to discard them",
-                                  staging_path(dir).string())});
+    throw InputError(
+        {fmt::format("{}: the partial results of an earlier run are there; move them away or use "
+                     "--force to discard them",
+                     staging_path(dir).string())});
 }
 
 OutputDir::OutputDir(fs::path dir, bool force) : dir_(std::move(dir)), force_(force) {
@@ -57,8 +59,9 @@ void OutputDir::commit() {
   fs::path aside;
   if (fs::exists(dir_, ec)) {
     if (is_nonempty(dir_) && !force_)
-      throw std::runtime_error(fmt::format("{} appeared during the run and is not empty; results kept in {}",
-                                           dir_.string(), staging_.string()));
+      throw std::runtime_error(
+          fmt::format("{} appeared during the run and is not empty; results kept in {}",
+                      dir_.string(), staging_.string()));
     if (fs::is_directory(dir_, ec) && fs::is_empty(dir_, ec)) {
       fs::remove(dir_);
     } else {
@@ -66,16 +69,18 @@ void OutputDir::commit() {
       fs::remove_all(aside, ec);
       fs::rename(dir_, aside, ec);
       if (ec)
-        throw std::runtime_error(fmt::format("cannot move the old {} aside ({}); results kept in {}",
-                                             dir_.string(), ec.message(), staging_.string()));
+        throw std::runtime_error(
+            fmt::format("cannot move the old {} aside ({}); results kept in {}", dir_.string(),
+                        ec.message(), staging_.string()));
     }
   }
   fs::rename(staging_, dir_, ec);
   if (ec) {
     std::error_code ec2;
     if (!aside.empty()) fs::rename(aside, dir_, ec2);  // put the old results back
-    throw std::runtime_error(fmt::format("cannot rename {} to {} ({}); results kept in {}", staging_.string(),
-                                         dir_.string(), ec.message(), staging_.string()));
+    throw std::runtime_error(fmt::format("cannot rename {} to {} ({}); results kept in {}",
+                                         staging_.string(), dir_.string(), ec.message(),
+                                         staging_.string()));
   }
   committed_ = true;
   if (!aside.empty()) fs::remove_all(aside, ec);  // only now is the old folder dispensable
@@ -87,7 +92,8 @@ void OutputDir::fail(const std::exception& e) const {
     fs::remove(staging_, ec);
     throw;  // nothing written: the error as it was
   }
-  const std::string note = fmt::format("{}; partial results kept in {}", e.what(), staging_.string());
+  const std::string note =
+      fmt::format("{}; partial results kept in {}", e.what(), staging_.string());
   if (dynamic_cast<const InputError*>(&e)) throw InputError({note});
   throw std::runtime_error(note);
 }

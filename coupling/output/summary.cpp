@@ -21,14 +21,17 @@ Summary& Summary::set(const std::string& key, const std::string& value) {
   j_[key] = value;
   return *this;
 }
-Summary& Summary::set(const std::string& key, const char* value) { return set(key, std::string(value)); }
+Summary& Summary::set(const std::string& key, const char* value) {
+  return set(key, std::string(value));
+}
 Summary& Summary::set(const std::string& key, const Summary& nested) {
   j_[key] = nested.j_;
   return *this;
 }
 
 void Summary::write(const std::filesystem::path& path) const {
-  const std::filesystem::path tmp = path.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  const std::filesystem::path tmp =
+      path.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << dump();
@@ -44,7 +47,8 @@ void Summary::write(const std::filesystem::path& path) const {
   if (ec) {
     const std::string why = ec.message();
     std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), why));
+    throw std::runtime_error(
+        fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), why));
   }
 }
 

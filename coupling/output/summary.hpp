@@ -19,8 +19,7 @@ class Summary {
   Summary& set(const std::string& key, const char* value);
   Summary& set(const std::string& key, const Summary& nested);  // a nested object, copied
   template <std::integral T>
-    requires(!std::same_as<T, bool>)
-  Summary& set(const std::string& key, T value) {
+  requires(!std::same_as<T, bool>) Summary& set(const std::string& key, T value) {
     j_[key] = static_cast<std::int64_t>(value);
     return *this;
   }

@@ -11,13 +11,14 @@ SectionSpec contact_section() {
           {
               {"contact.law", ValueType::String, "-", std::string("walton_braun"),
                Range::one_of({"walton_braun", "linear"}),
-               "Contact law: Walton-Braun hysteretic (seed paper eqs 1-10) or linear spring-dashpot "
-               "with a Coulomb-capped tangential spring."},
+               "Contact law: Walton-Braun hysteretic (seed paper eqs 1-10) or linear "
+               "spring-dashpot with a Coulomb-capped tangential spring."},
               {"contact.stiffness", ValueType::Real, "N/m", std::nullopt, Range::above(0),
                "Normal stiffness: k1, the loading slope (Walton-Braun), or k of the linear law."},
               {"contact.restitution", ValueType::Real, "", std::nullopt, Range::open_closed(0, 1),
                "Coefficient of normal restitution e (Walton-Braun: k2 = k1/e^2)."},
-              {"contact.tangential_stiffness_ratio", ValueType::Real, "", 1.0, Range::open_closed(0, 10),
+              {"contact.tangential_stiffness_ratio", ValueType::Real, "", 1.0,
+               Range::open_closed(0, 10),
                "Initial tangential stiffness over normal loading stiffness, k_o/k1."},
               {"contact.gamma", ValueType::Real, "", 1.0 / 3.0, Range::closed(0, 1),
                "Walton-Braun tangential stiffness exponent (0 = linear)."},

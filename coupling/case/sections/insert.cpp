@@ -13,9 +13,9 @@ static void check_box(const Case& c, std::vector<std::string>& errors) {
   const auto hi = c.vec3("insert.hi");
   for (int i = 0; i < 3; ++i)
     if (!(lo[i] < hi[i])) {
-      errors.push_back(fmt::format("{}: insert.hi = [{}, {}, {}] must exceed insert.lo = [{}, {}, {}] "
-                                   "in every component",
-                                   c.where("insert.hi"), hi[0], hi[1], hi[2], lo[0], lo[1], lo[2]));
+      errors.push_back(fmt::format(
+          "{}: insert.hi = [{}, {}, {}] must exceed insert.lo = [{}, {}, {}] in every component",
+          c.where("insert.hi"), hi[0], hi[1], hi[2], lo[0], lo[1], lo[2]));
       return;
     }
 }
@@ -28,17 +28,20 @@ SectionSpec insert_section() {
       .doc = "Where the particles are inserted (random positions without overlaps).",
       .keys =
           {
-              {"insert.shape", ValueType::String, "-", std::string("box"), Range::one_of({"box", "cylinder"}),
-               "Shape of the insertion region."},
-              {"insert.lo", ValueType::RealVector3, "m", std::nullopt, {}, "Lower corner of the box.", box},
-              {"insert.hi", ValueType::RealVector3, "m", std::nullopt, {}, "Upper corner of the box.", box},
-              {"insert.center", ValueType::RealVector3, "m", std::nullopt, {},
+              {"insert.shape", ValueType::String, "-", std::string("box"),
+               Range::one_of({"box", "cylinder"}), "Shape of the insertion region."},
+              {"insert.lo", ValueType::RealVector3, "m", std::nullopt, Range::any(),
+               "Lower corner of the box.", box},
+              {"insert.hi", ValueType::RealVector3, "m", std::nullopt, Range::any(),
+               "Upper corner of the box.", box},
+              {"insert.center", ValueType::RealVector3, "m", std::nullopt, Range::any(),
                "Centre of the cylinder's bottom face (the cylinder's axis is z).", cylinder},
-              {"insert.radius", ValueType::Real, "m", std::nullopt, Range::above(0), "Cylinder radius.",
-               cylinder},
-              {"insert.height", ValueType::Real, "m", std::nullopt, Range::above(0), "Cylinder height.",
-               cylinder},
-              {"insert.max_attempts", ValueType::Integer, "", std::int64_t{1000}, Range::at_least(1),
+              {"insert.radius", ValueType::Real, "m", std::nullopt, Range::above(0),
+               "Cylinder radius.", cylinder},
+              {"insert.height", ValueType::Real, "m", std::nullopt, Range::above(0),
+               "Cylinder height.", cylinder},
+              {"insert.max_attempts", ValueType::Integer, "", std::int64_t{1000},
+               Range::at_least(1),
                "Random placement attempts per particle before insertion fails."},
           },
       .checks = {check_box},

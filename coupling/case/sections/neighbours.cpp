@@ -10,8 +10,8 @@ SectionSpec neighbours_section() {
       .keys =
           {
               {"neighbours.skin", ValueType::Real, "", 0.3, Range::open_closed(0, 2),
-               "Verlet skin as a fraction of the largest particle diameter; lists are rebuilt when a "
-               "particle has moved more than half the skin."},
+               "Verlet skin as a fraction of the largest particle diameter; lists are rebuilt when "
+               "a particle has moved more than half the skin."},
               {"neighbours.cell_size_factor", ValueType::Real, "", 1.0, Range::closed(1, 4),
                "Cell edge over (largest diameter + skin)."},
           },

@@ -9,7 +9,7 @@ SectionSpec output_section() {
       .doc = "What a run writes; summary.json is always written.",
       .keys =
           {
-              {"output.summary_only", ValueType::Boolean, "-", false, {},
+              {"output.summary_only", ValueType::Boolean, "-", false, Range::any(),
                "Write only summary.json (no field output)."},
           },
   };

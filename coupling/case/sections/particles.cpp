@@ -18,7 +18,7 @@ SectionSpec particles_section() {
                "Relative half-width of a uniform size distribution: d in [d(1-s), d(1+s)]."},
               {"particles.density", ValueType::Real, "kg/m^3", std::nullopt, Range::above(0),
                "Particle material density."},
-              {"particles.velocity", ValueType::RealVector3, "m/s", V{0.0, 0.0, 0.0}, {},
+              {"particles.velocity", ValueType::RealVector3, "m/s", V{0.0, 0.0, 0.0}, Range::any(),
                "Initial velocity of every inserted particle."},
           },
   };

@@ -13,7 +13,8 @@ using test::replace_line;
 using test::TempDir;
 
 // Loads text as a case file and returns the InputError message; fails the test if none.
-std::string error_of(const TempDir& tmp, const std::string& text, const std::vector<std::string>& overrides = {}) {
+std::string error_of(const TempDir& tmp, const std::string& text,
+                     const std::vector<std::string>& overrides = {}) {
   const auto file = tmp.write("bad.toml", text);
   try {
     Case::load(file, overrides);
@@ -30,8 +31,10 @@ void expect_error(const std::string& text, int line, const std::vector<std::stri
   const std::string msg = error_of(tmp, text);
   const std::string file = (tmp.path() / "bad.toml").string();
   EXPECT_NE(msg.find(file + ":" + std::to_string(line) + ":"), std::string::npos)
-      << "expected " << file << ":" << line << ": in\n" << msg;
-  for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "expected '" << f << "' in\n" << msg;
+      << "expected " << file << ":" << line << ": in\n"
+      << msg;
+  for (const auto& f : fragments)
+    EXPECT_NE(msg.find(f), std::string::npos) << "expected '" << f << "' in\n" << msg;
 }
 
 TEST(CaseErrors, BaseCaseIsValid) {
@@ -39,19 +42,24 @@ TEST(CaseErrors, BaseCaseIsValid) {
   EXPECT_NO_THROW(Case::load(tmp.write("ok.toml", test::base_case())));
 }
 
-TEST(CaseErrors, UnknownKey) { expect_error(insert_after(2, "colour = 3"), 3, {"unknown key run.colour"}); }
+TEST(CaseErrors, UnknownKey) {
+  expect_error(insert_after(2, "colour = 3"), 3, {"unknown key run.colour"});
+}
 
 TEST(CaseErrors, NearMissKeySuggestsTheRightOne) {
   expect_error(insert_after(2, "seeed = 3"), 3, {"run.seeed", "did you mean run.seed?"});
-  expect_error(insert_after(4, "diametre = 0.003"), 5, {"particles.diametre", "did you mean particles.diameter?"});
+  expect_error(insert_after(4, "diametre = 0.003"), 5,
+               {"particles.diametre", "did you mean particles.diameter?"});
 }
 
 TEST(CaseErrors, KeyInTheWrongSectionSuggestsItsSection) {
-  expect_error(insert_after(2, "restitution = 0.5"), 3, {"run.restitution", "did you mean contact.restitution?"});
+  expect_error(insert_after(2, "restitution = 0.5"), 3,
+               {"run.restitution", "did you mean contact.restitution?"});
 }
 
 TEST(CaseErrors, UnknownSection) {
-  expect_error(std::string(test::base_case()) + "[hopper]\nx = 1\n", 17, {"unknown section [hopper]"});
+  expect_error(std::string(test::base_case()) + "[hopper]\nx = 1\n", 17,
+               {"unknown section [hopper]"});
   expect_error(std::string(test::base_case()) + "[neighbors]\nskin = 1\n", 17,
                {"unknown section [neighbors]", "did you mean [neighbours]?"});
 }
@@ -78,15 +86,19 @@ TEST(CaseErrors, MissingRequiredKey) {
 }
 
 TEST(CaseErrors, DiameterMustBePositive) {
-  expect_error(replace_line(5, "diameter = 0"), 5, {"particles.diameter = 0", "out of range", "> 0"});
+  expect_error(replace_line(5, "diameter = 0"), 5,
+               {"particles.diameter = 0", "out of range", "> 0"});
   expect_error(replace_line(5, "diameter = -0.003"), 5, {"particles.diameter = -0.003", "> 0"});
 }
 
 TEST(CaseErrors, RestitutionMustBeInZeroOne) {
-  expect_error(replace_line(12, "restitution = 0"), 12, {"contact.restitution = 0", "out of range (0, 1]"});
+  expect_error(replace_line(12, "restitution = 0"), 12,
+               {"contact.restitution = 0", "out of range (0, 1]"});
   expect_error(replace_line(12, "restitution = 0.0"), 12, {"contact.restitution", "(0, 1]"});
-  expect_error(replace_line(12, "restitution = 1.0001"), 12, {"contact.restitution = 1.0001", "(0, 1]"});
-  expect_error(replace_line(12, "restitution = -0.5"), 12, {"contact.restitution = -0.5", "(0, 1]"});
+  expect_error(replace_line(12, "restitution = 1.0001"), 12,
+               {"contact.restitution = 1.0001", "(0, 1]"});
+  expect_error(replace_line(12, "restitution = -0.5"), 12,
+               {"contact.restitution = -0.5", "(0, 1]"});
   TempDir tmp;
   EXPECT_NO_THROW(Case::load(tmp.write("one.toml", replace_line(12, "restitution = 1.0"))));
 }
@@ -113,21 +125,27 @@ TEST(CaseErrors, NonFiniteNumbers) {
 
 TEST(CaseErrors, UnknownStringValueSuggests) {
   expect_error(insert_after(10, "law = \"walton-braun\""), 11,
-               {"contact.law = \"walton-braun\"", "\"walton_braun\", \"linear\"", "did you mean \"walton_braun\"?"});
+               {"contact.law = \"walton-braun\"", "\"walton_braun\", \"linear\"",
+                "did you mean \"walton_braun\"?"});
 }
 
 TEST(CaseErrors, KeyGivenWhereItDoesNotApply) {
   expect_error(insert_after(16, "radius = 0.1"), 17,
-               {"walls[0].radius", "applies only when walls[0].type is \"cylinder_inside\" or \"cylinder_outside\"",
+               {"walls[0].radius",
+                "applies only when walls[0].type is \"cylinder_inside\" or \"cylinder_outside\"",
                 "\"plane\""});
-  expect_error(insert_after(9, "center = [0, 0, 0]"), 10, {"insert.center", "insert.shape is \"cylinder\""});
+  expect_error(insert_after(9, "center = [0, 0, 0]"), 10,
+               {"insert.center", "insert.shape is \"cylinder\""});
 }
 
 TEST(CaseErrors, ConditionalRequiredKeys) {
-  // A cylinder wall needs axis and radius; a cylindrical insertion region needs centre, radius, height.
+  // A cylinder wall needs axis and radius; a cylindrical insertion region needs centre, radius,
+  // height.
   expect_error(replace_line(14, "type = \"cylinder_inside\""), 13,
-               {"walls[0].normal", "missing required key walls[0].axis", "missing required key walls[0].radius"});
-  expect_error(insert_after(7, "shape = \"cylinder\""), 7, {"insert.lo", "insert.hi", "missing required key insert.radius"});
+               {"walls[0].normal", "missing required key walls[0].axis",
+                "missing required key walls[0].radius"});
+  expect_error(insert_after(7, "shape = \"cylinder\""), 7,
+               {"insert.lo", "insert.hi", "missing required key insert.radius"});
 }
 
 TEST(CaseErrors, CrossKeyChecks) {
@@ -171,13 +189,16 @@ TEST(CaseErrors, BadOverrides) {
   TempDir tmp;
   const std::string file = (tmp.path() / "bad.toml").string();
   const std::string text = test::base_case();
-  auto check = [&](const std::vector<std::string>& sets, const std::vector<std::string>& fragments) {
+  auto check = [&](const std::vector<std::string>& sets,
+                   const std::vector<std::string>& fragments) {
     const std::string msg = error_of(tmp, text, sets);
     EXPECT_NE(msg.find(file + ": --set " + sets.front()), std::string::npos) << msg;
-    for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "expected '" << f << "' in\n" << msg;
+    for (const auto& f : fragments)
+      EXPECT_NE(msg.find(f), std::string::npos) << "expected '" << f << "' in\n" << msg;
   };
   check({"contact.restitution=1.5"}, {"contact.restitution = 1.5", "(0, 1]"});
-  check({"contact.restitutoin=0.5"}, {"unknown key contact.restitutoin", "did you mean contact.restitution?"});
+  check({"contact.restitutoin=0.5"},
+        {"unknown key contact.restitutoin", "did you mean contact.restitution?"});
   check({"hopper.rate=1"}, {"unknown section [hopper]"});
   check({"particles.count=ten"}, {"particles.count", "integer"});
   check({"particles.count=2.5"}, {"particles.count", "wrong type"});

@@ -77,8 +77,10 @@ inline std::string join(const std::vector<std::string>& lines) {
 // base_case() with line n (1-based) replaced; an empty replacement deletes the line.
 inline std::string replace_line(int n, const std::string& text) {
   auto lines = lines_of(base_case());
-  if (text.empty()) lines.erase(lines.begin() + (n - 1));
-  else lines[n - 1] = text;
+  if (text.empty())
+    lines.erase(lines.begin() + (n - 1));
+  else
+    lines[n - 1] = text;
   return join(lines);
 }
 

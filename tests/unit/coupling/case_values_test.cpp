@@ -116,9 +116,10 @@ TEST(CaseValues, NoWallsIsZeroCount) {
 TEST(CaseValues, OverridesReplaceValues) {
   TempDir tmp;
   const auto file = tmp.write("full.toml", kFull);
-  const Case c = Case::load(file, {"contact.restitution=0.9", "walls[1].radius=0.03", "contact.law=linear",
-                                   "neighbours.skin = 0.5", "run.gravity=[0, 0, -1]", "run.seed=7",
-                                   "walls[0].name=\"floor\"", "contact.restitution=0.8"});
+  const Case c =
+      Case::load(file, {"contact.restitution=0.9", "walls[1].radius=0.03", "contact.law=linear",
+                        "neighbours.skin = 0.5", "run.gravity=[0, 0, -1]", "run.seed=7",
+                        "walls[0].name=\"floor\"", "contact.restitution=0.8"});
   EXPECT_EQ(c.real("contact.restitution"), 0.8);  // the last --set wins
   EXPECT_EQ(c.where("contact.restitution"), "--set");
   EXPECT_EQ(c.real("walls[1].radius"), 0.03);
@@ -171,7 +172,8 @@ TEST(CaseValues, ResolvedTomlIsCanonicalAndLoadsBack) {
   const std::string resolved = c.resolved_toml();
   EXPECT_EQ(resolved.rfind("[run]\nduration = 0.25\ndt = 0.0\n", 0), 0u) << resolved;
   EXPECT_NE(resolved.find("gravity = [0.0, 0.0, -9.81]\n"), std::string::npos) << resolved;
-  EXPECT_NE(resolved.find("[[walls]]\ntype = \"cylinder_inside\"\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("[[walls]]\ntype = \"cylinder_inside\"\n"), std::string::npos)
+      << resolved;
   EXPECT_NE(resolved.find("name = \"wall0\"\n"), std::string::npos) << resolved;
   const Case again = Case::load(tmp.write("resolved.toml", resolved));
   EXPECT_EQ(again.resolved_toml(), resolved);
@@ -191,7 +193,8 @@ TEST(Schema, EveryKeyIsConsistentWithItsSection) {
         EXPECT_EQ(cond->type, ValueType::String) << k.key;
         EXPECT_FALSE(cond->only_when.has_value()) << k.key;
         for (const auto& v : k.only_when->values)
-          EXPECT_NE(std::find(cond->range.allowed.begin(), cond->range.allowed.end(), v), cond->range.allowed.end())
+          EXPECT_NE(std::find(cond->range.allowed.begin(), cond->range.allowed.end(), v),
+                    cond->range.allowed.end())
               << k.key << " " << v;
       }
       if (!k.def) continue;  // defaults must satisfy their own ranges
@@ -202,7 +205,9 @@ TEST(Schema, EveryKeyIsConsistentWithItsSection) {
         EXPECT_TRUE(k.range.empty() || k.range.contains(static_cast<double>(*i))) << k.key;
       }
       if (const auto* t = std::get_if<std::string>(&*k.def); t && !k.range.allowed.empty()) {
-        EXPECT_NE(std::find(k.range.allowed.begin(), k.range.allowed.end(), *t), k.range.allowed.end()) << k.key;
+        EXPECT_NE(std::find(k.range.allowed.begin(), k.range.allowed.end(), *t),
+                  k.range.allowed.end())
+            << k.key;
       }
     }
   }
@@ -221,8 +226,10 @@ TEST(Schema, RangeDescriptions) {
 TEST(Schema, MarkdownListsEveryKey) {
   const std::string md = schema_markdown();
   for (const auto& s : schema()) {
-    EXPECT_NE(md.find(s.array ? "## [[" + s.name + "]]" : "## [" + s.name + "]"), std::string::npos) << s.name;
-    for (const auto& k : s.keys) EXPECT_NE(md.find("| `" + k.name() + "` |"), std::string::npos) << k.key;
+    EXPECT_NE(md.find(s.array ? "## [[" + s.name + "]]" : "## [" + s.name + "]"), std::string::npos)
+        << s.name;
+    for (const auto& k : s.keys)
+      EXPECT_NE(md.find("| `" + k.name() + "` |"), std::string::npos) << k.key;
   }
   EXPECT_NE(md.find("| `restitution` | real | - | required | (0, 1] |"), std::string::npos);
 }

@@ -29,8 +29,8 @@ std::string slurp(const fs::path& p) {
 Result run(const TempDir& tmp, const std::string& args) {
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
   const auto out = tmp.path() / "stdout", err = tmp.path() / "stderr";
-  const std::string cmd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' " + args + " >'" +
-                          out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' " + args +
+                          " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -47,7 +47,8 @@ TEST(Cli, CheckBadFileExitsTwoAndNamesTheKey) {
   tmp.write("bad.toml", test::replace_line(12, "restitution = 1.5"));
   const Result r = run(tmp, "check bad.toml");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("feedzone: error: bad.toml:12:1: contact.restitution = 1.5 is out of range (0, 1]"),
+  EXPECT_NE(r.err.find(
+                "feedzone: error: bad.toml:12:1: contact.restitution = 1.5 is out of range (0, 1]"),
             std::string::npos)
       << r.err;
 }

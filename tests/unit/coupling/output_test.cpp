@@ -23,7 +23,9 @@ std::string slurp(const fs::path& p) {
   return buf.str();
 }
 
-void touch(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void touch(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 TEST(OutputDir, FreshFolderIsStagedThenCommitted) {
   TempDir tmp;
@@ -141,8 +143,8 @@ TEST(Summary, OrderedFlatObjectWrittenAtomically) {
   const auto j = nlohmann::ordered_json::parse(slurp(path));
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
-  EXPECT_EQ(keys, (std::vector<std::string>{"feedzone_version", "case", "threads", "simulated_seconds", "converged",
-                                            "ledger"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"feedzone_version", "case", "threads",
+                                            "simulated_seconds", "converged", "ledger"}));
   EXPECT_EQ(j["threads"], 4);
   EXPECT_TRUE(j["threads"].is_number_integer());
   EXPECT_EQ(j["simulated_seconds"], 0.5);
