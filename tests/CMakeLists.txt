@@ -8,7 +8,10 @@ function(fz_test_exe name dir)
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE FZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               FZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
+    # One thread per test process: ctest runs tests side by side, and oversubscribed OpenMP
+    # barriers cost more than they save. Tests of threading set their own thread counts.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${dir} ENVIRONMENT "OMP_NUM_THREADS=1")
   endif()
 endfunction()
 fz_test_exe(fz_dem_unit_tests unit/dem fz_dem)

@@ -79,16 +79,18 @@ struct WaltonBraun {
     // Effective parallel stiffness, seed eq 4 (bracket clipped to [0, 1]).
     Real kt = p.k_o;
     if (p.gamma > 0) {
-      Real frac;
-      if (dir >= 0) {
-        const Real den = limit - h.t_star;
-        frac = den > 0 ? (t_now - h.t_star) / den : 1.0;
-      } else {
-        const Real den = limit + h.t_star;
-        frac = den > 0 ? (h.t_star - t_now) / den : 1.0;
-      }
+      // Fraction of the friction capacity mobilised since the last reversal. When the normal
+      // force grows while sliding, T* (scaled with F_n) reaches the new limit while T is still at
+      // the old one: the contact sticks again with the full stiffness (fraction 0), it does not
+      // stay frozen below mu F_n.
+      const Real num = dir >= 0 ? t_now - h.t_star : h.t_star - t_now;
+      const Real den = dir >= 0 ? limit - h.t_star : limit + h.t_star;
+      Real frac = den > 0 ? num / den : (t_now >= limit ? 1.0 : 0.0);
       frac = std::clamp(frac, Real(0), Real(1));
-      kt = p.k_o * std::pow(1.0 - frac, p.gamma);
+      if (frac > 0) {
+        const Real rest = 1.0 - frac;
+        kt = p.k_o * (p.gamma == Real(1) / 3 ? std::cbrt(rest) : std::pow(rest, p.gamma));
+      }
     }
     Vec3 t_new = t_old + kt * ds_par + p.k_o * ds_perp;  // seed eq 3
 

@@ -127,3 +127,23 @@ TEST(WaltonBraunTangential, GammaZeroIsLinearSpring) {
 
 }  // namespace
 }  // namespace fz::dem
+
+namespace fz::dem {
+namespace {
+TEST(WaltonBraunTangential, SlidingContactFollowsGrowingNormalForce) {
+  // A contact sliding at mu F_n keeps sliding at mu F_n while the normal force grows: the
+  // tangential force tracks the rising Coulomb limit instead of freezing at the old value.
+  auto w = law(375, 1500);
+  WaltonBraun::History h;
+  const Real dt = 1e-6, mu = 0.3, vt = 0.05;
+  Real a = 1e-5;
+  for (int k = 0; k < 500; ++k) w.evaluate(sliding(a, vt, mu), h, dt);
+  ASSERT_NEAR(h.t.x(), mu * 375 * a, 1e-12);
+  for (int k = 0; k < 500; ++k) {
+    a *= 1.0005;  // slow loading on the virgin k1 line
+    w.evaluate(sliding(a, vt, mu), h, dt);
+  }
+  EXPECT_NEAR(h.t.x(), mu * 375 * a, 1e-3 * mu * 375 * a);
+}
+}  // namespace
+}  // namespace fz::dem

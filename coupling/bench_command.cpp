@@ -1,0 +1,141 @@
+// The settle benchmark (shared/bench/liggghts/in.settle): 25,000 spheres of 3 mm, 945 kg/m^3,
+// k = 375 N/m, e = 0.5, mu = 0.29 (pairs and walls), in a cylinder of radius 25.4 mm with a flat
+// floor, dt = 1e-5 s, skin 0.3 d. "fall": inserted at random at rest in a 0.8 m column, the next
+// N steps timed. "dense": a settled bed read from a LAMMPS data file (the one prep_bed.sh
+// writes), the next N steps timed. Prints one line per run with particle-steps per second.
+#include "coupling/bench_command.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <omp.h>
+
+#include "dem/engine/insertion.hpp"
+#include "dem/engine/system.hpp"
+
+namespace fz::coupling {
+
+namespace {
+
+using dem::Real;
+using dem::Vec3;
+
+struct SettleScene {
+  std::string law = "linear";
+  std::uint64_t n = 25000;
+  Real d = 3e-3, rho = 945, k = 375, e = 0.5, mu = 0.29, dt = 1e-5, skinfac = 0.3;
+  Real rcyl = 0.0254, hins = 0.8;
+  std::uint64_t seed = 32452843;
+};
+
+dem::System make_system(const SettleScene& sc) {
+  dem::ContactInputs in;
+  in.stiffness = sc.k;
+  in.restitution = sc.e;
+  in.tangential_ratio = 1.0;  // kt = kn, as in the LIGGGHTS deck
+  const auto* entry = dem::find_law(sc.law);
+  if (!entry) throw std::invalid_argument("unknown law " + sc.law);
+  dem::SystemSettings s;
+  s.dt = sc.dt;
+  s.mu = sc.mu;
+  s.skin = sc.skinfac * sc.d;
+  dem::System sys(entry->make(in), s);
+  sys.add_wall({"floor", dem::Plane{Vec3::Zero(), Vec3::UnitZ()}, sc.mu, {}, {}, {}});
+  sys.add_wall({"cylinder", dem::CylinderInside{Vec3::Zero(), Vec3::UnitZ(), sc.rcyl}, sc.mu, {},
+                {}, {}});
+  return sys;
+}
+
+// Reads the Atoms section of a LAMMPS granular data file: id type diameter density x y z.
+void read_lammps_bed(dem::System& sys, const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot open bed file " + file);
+  std::string line;
+  bool atoms = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Atoms", 0) == 0) {
+      atoms = true;
+      std::getline(in, line);  // blank
+      continue;
+    }
+    if (!atoms) continue;
+    if (line.empty()) {
+      if (sys.particles().size() > 0) break;
+      continue;
+    }
+    std::istringstream ss(line);
+    long id, type;
+    Real dia, dens, x, y, z;
+    if (!(ss >> id >> type >> dia >> dens >> x >> y >> z)) break;
+    sys.add_particle(Vec3(x, y, z), Vec3::Zero(), 0.5 * dia, dens);
+  }
+  if (sys.particles().size() == 0) throw std::runtime_error("no atoms read from " + file);
+}
+
+}  // namespace
+
+int run_bench_command(const std::vector<std::string>& args) {
+  CLI::App app{"feedzone bench: engine throughput on the LIGGGHTS settle scenes"};
+  std::string scene = "fall";
+  SettleScene sc;
+  std::uint64_t steps = 20000, warm = 0;
+  int threads = 1;
+  std::string bed;
+  app.add_option("scene", scene, "fall | dense")->check(CLI::IsMember({"fall", "dense"}));
+  app.add_option("--law", sc.law, "linear | walton_braun")
+      ->check(CLI::IsMember({"linear", "walton_braun"}));
+  app.add_option("--steps", steps, "timed steps");
+  app.add_option("--warm", warm, "untimed steps before timing");
+  app.add_option("--threads", threads, "OpenMP threads");
+  app.add_option("--particles", sc.n, "particles (fall)");
+  app.add_option("--bed", bed, "LAMMPS data file of a settled bed (dense)");
+  std::vector<std::string> rev(args.rbegin(), args.rend());
+  try {
+    app.parse(rev);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (scene == "dense" && bed.empty()) {
+    fmt::print(stderr, "feedzone: error: bench dense needs --bed FILE (see bench/run_vs_liggghts.sh)\n");
+    return 2;
+  }
+  omp_set_num_threads(threads);
+
+  auto sys = make_system(sc);
+  const auto t_setup = std::chrono::steady_clock::now();
+  if (scene == "fall") {
+    dem::Random rng(sc.seed);
+    dem::InsertRequest req;
+    req.region = dem::CylinderRegion{Vec3(0, 0, 0.0005), sc.rcyl - 0.0002, sc.hins - 0.0005};
+    req.count = sc.n;
+    req.diameter = sc.d;
+    req.density = sc.rho;
+    req.max_attempts = 500;
+    const auto r = dem::insert_random(sys, req, rng);
+    if (r.inserted != sc.n) throw std::runtime_error("could not insert all particles");
+  } else {
+    read_lammps_bed(sys, bed);
+  }
+  sys.run(1 + warm);
+  const auto rebuilds0 = sys.stats().rebuilds;
+  const auto t0 = std::chrono::steady_clock::now();
+  sys.run(steps);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(t1 - t0).count();
+  const double setup = std::chrono::duration<double>(t0 - t_setup).count();
+  const double n = static_cast<double>(sys.particles().size());
+  const double rate = n * static_cast<double>(steps) / wall;
+  fmt::print(
+      "feedzone bench scene={} law={} threads={} particles={} steps={} wall_s={:.3f} "
+      "particle_steps_per_s={:.4g} per_core={:.4g} rebuilds={} pairs_in_list={} contacts={} "
+      "setup_s={:.2f}\n",
+      scene, sc.law, threads, sys.particles().size(), steps, wall, rate, rate / threads,
+      sys.stats().rebuilds - rebuilds0, sys.stats().pair_candidates, sys.stats().contacts, setup);
+  return 0;
+}
+
+}  // namespace fz::coupling

@@ -1,0 +1,129 @@
+// A pour of 2,000 frictional 3 mm spheres (mu = 0.29) into a box settles to the packing fraction
+// frictional spheres reach (random loose to close, about 0.57-0.62 for mu ~ 0.3; Silbert, Soft
+// Matter 6 (2010) 2918) and comes to rest; and the same run is bit-identical on 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include "collision_helpers.hpp"
+#include "dem/engine/insertion.hpp"
+
+namespace fz::test {
+namespace {
+
+constexpr Real kHalf = 18e-3;  // box half-width [m] (12 diameters across)
+
+dem::System box_system(Real mu, const dem::ContactLaw& law) {
+  dem::SystemSettings s;
+  s.mu = mu;
+  s.dt = 1e-5;
+  s.skin = 0.3 * 2 * kRadius;
+  dem::System sys(law, s);
+  auto wall = [&](const char* name, Vec3 point, Vec3 normal) {
+    sys.add_wall({name, dem::Plane{point, normal}, mu, {}, {}, {}});
+  };
+  wall("floor", Vec3::Zero(), Vec3::UnitZ());
+  wall("x-", Vec3(-kHalf, 0, 0), Vec3::UnitX());
+  wall("x+", Vec3(kHalf, 0, 0), -Vec3::UnitX());
+  wall("y-", Vec3(0, -kHalf, 0), Vec3::UnitY());
+  wall("y+", Vec3(0, kHalf, 0), -Vec3::UnitY());
+  return sys;
+}
+
+void pour(dem::System& sys, std::uint64_t count, Real height, std::uint64_t seed) {
+  dem::Random rng(seed);
+  dem::InsertRequest req;
+  req.region = dem::BoxRegion{Vec3(-kHalf, -kHalf, 0), Vec3(kHalf, kHalf, height)};
+  req.count = count;
+  req.diameter = 2 * kRadius;
+  req.density = kDensity;
+  ASSERT_EQ(dem::insert_random(sys, req, rng).inserted, count);
+}
+
+// Packing fraction of the interior of the bed, by point sampling: the fraction of random points
+// of a central box that lie inside some sphere (exact in the limit; ~1e-3 standard error here).
+Real interior_packing(const dem::System& sys, const Vec3& lo, const Vec3& hi) {
+  const auto& p = sys.particles();
+  dem::CellGrid grid;
+  grid.build(p.x, 2 * kRadius);
+  dem::Random rng(12345);
+  const int samples = 200000;
+  int inside = 0;
+  for (int s = 0; s < samples; ++s) {
+    const Vec3 q(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()),
+                 rng.uniform(lo.z(), hi.z()));
+    int ci, cj, ck;
+    grid.coords(grid.cell_of(q), ci, cj, ck);
+    bool hit = false;
+    for (int dk = -1; dk <= 1 && !hit; ++dk)
+      for (int dj = -1; dj <= 1 && !hit; ++dj)
+        for (int di = -1; di <= 1 && !hit; ++di) {
+          const int i = ci + di, j = cj + dj, k = ck + dk;
+          if (i < 0 || j < 0 || k < 0 || i >= grid.nx() || j >= grid.ny() || k >= grid.nz())
+            continue;
+          const auto c = grid.index(i, j, k);
+          for (auto s2 = grid.start(c); s2 < grid.start(c + 1) && !hit; ++s2) {
+            const auto m = grid.order()[s2];
+            hit = (p.x[m] - q).squaredNorm() < p.radius[m] * p.radius[m];
+          }
+        }
+    inside += hit;
+  }
+  return static_cast<Real>(inside) / samples;
+}
+
+class Pour : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Pour, SettlesToFrictionalRandomPackingAndComesToRest) {
+  const bool wb = std::string(GetParam()) == "walton_braun";
+  auto sys = box_system(0.29, wb ? wb_law(0.5) : linear_law(0.5));
+  pour(sys, 2000, 0.10, 2024);
+  Real ke_peak = 0;
+  while (sys.time() < 0.45) {
+    sys.step();
+    if (sys.steps() % 100 == 0) ke_peak = std::max(ke_peak, sys.particles().kinetic_energy());
+  }
+  const Real ke_end = sys.particles().kinetic_energy();
+  EXPECT_LT(ke_end, 1e-4 * ke_peak) << "peak " << ke_peak << " J, end " << ke_end << " J";
+
+  // Bed height from the particle volume; sample away from walls, floor and free surface.
+  const auto& p = sys.particles();
+  Real top = 0;
+  for (const auto& x : p.x) top = std::max(top, x.z());
+  const Real d = 2 * kRadius;
+  const Real phi = interior_packing(sys, Vec3(-kHalf + 2 * d, -kHalf + 2 * d, 2 * d),
+                                    Vec3(kHalf - 2 * d, kHalf - 2 * d, top - 3 * d));
+  EXPECT_GT(phi, 0.57);
+  EXPECT_LT(phi, 0.62);
+  RecordProperty("packing_fraction", std::to_string(phi));
+  std::printf("pour (%s): packing fraction %.4f, KE end/peak %.2e, bed top %.1f mm\n", GetParam(), phi,
+              ke_end / ke_peak, top * 1e3);
+  EXPECT_EQ(sys.ledger().inserted, 2000u);
+  EXPECT_EQ(sys.particles().size(), 2000u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, Pour, ::testing::Values("walton_braun", "linear"));
+
+TEST(Determinism, BitIdenticalOnOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    auto sys = box_system(0.29, wb_law(0.5));
+    pour(sys, 5000, 0.25, 7);  // above the parallel thresholds of every loop
+    sys.run(1500);
+    omp_set_num_threads(2);
+    std::vector<std::pair<dem::ParticleId, Vec3>> out;
+    const auto& p = sys.particles();
+    for (std::size_t k = 0; k < p.size(); ++k) out.push_back({p.id[k], p.x[k]});
+    return out;
+  };
+  const auto a = run(1), b = run(2), c = run(2);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].first, b[k].first);
+    ASSERT_EQ(a[k].second, b[k].second) << "particle " << a[k].first;
+    ASSERT_EQ(b[k].second, c[k].second);
+  }
+}
+
+}  // namespace
+}  // namespace fz::test
