@@ -1,13 +1,110 @@
-// TEMPORARY placeholder for run_case (coupling/run_case.hpp) so that the build links; the real
-// implementation replaces this file.
+// `feedzone run`: builds the case's DEM scene (all input errors surface here, before anything is
+// written), runs it for the declared duration with progress lines, and writes summary.json into
+// the staging folder, which becomes the output folder only when the run succeeded.
 #include "coupling/run_case.hpp"
 
+#include <chrono>
+#include <cmath>
 #include <stdexcept>
+
+#include <fmt/core.h>
+#include <omp.h>
+
+#include "coupling/dem_scene.hpp"
+#include "coupling/output/output_dir.hpp"
+#include "coupling/output/summary.hpp"
+#include "coupling/version.hpp"
 
 namespace fz::coupling {
 
-int run_case(const Case&, const RunOptions&) {
-  throw std::runtime_error("run: not implemented yet");
+namespace {
+
+// A run that produced a non-finite position or velocity cannot continue; say where and when.
+void check_finite(const dem::System& sys) {
+  const auto& p = sys.particles();
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!p.x[k].allFinite() || !p.v[k].allFinite())
+      throw std::runtime_error(fmt::format(
+          "particle {} has a non-finite state at t = {:.6g} s (step {}): the time step is too "
+          "large for the contacts reached, lower run.dt or run.dt_fraction",
+          p.id[k], sys.time(), sys.steps()));
+}
+
+Summary ledger(const dem::System& sys) {
+  Summary l;
+  l.set("inserted", sys.ledger().inserted);
+  l.set("in_domain", sys.particles().size());
+  l.set("discharged", sys.ledger().discharged);
+  return l;
+}
+
+}  // namespace
+
+int run_case(const Case& c, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const int threads = omp_get_max_threads();
+
+  DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
+  dem::System& sys = scene.system;
+  const double duration = c.real("run.duration");
+  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / scene.time_step.dt - 1e-9));
+  double interval = c.real("run.progress_interval");
+  if (interval == 0) interval = duration / 20;
+  const auto steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / scene.time_step.dt));
+
+  OutputDir out(opt.out_dir, opt.force);
+  try {
+    fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
+               "steps, {} thread(s)\n",
+               fz::version, sys.particles().size(), scene.law, scene.time_step.dt,
+               scene.time_step.automatic ? "automatic" : "from the case",
+               scene.time_step.stable_limit, steps, threads);
+    const auto t0 = std::chrono::steady_clock::now();
+    double ke_max = 0;
+    while (sys.steps() < steps) {
+      const std::uint64_t n = std::min(steps_per_line, steps - sys.steps());
+      sys.run(n);
+      check_finite(sys);
+      const double ke = sys.particles().kinetic_energy();
+      ke_max = std::max(ke_max, ke);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      fmt::print("  t = {:8.4f} s  step {:>9}  KE {:10.4e} J  contacts {:>7}  {:6.1f} s wall\n",
+                 sys.time(), sys.steps(), ke, sys.stats().contacts, wall);
+      std::fflush(stdout);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& led = sys.ledger();
+    if (led.inserted != sys.particles().size() + led.discharged)
+      throw std::logic_error("particle ledger does not balance");
+
+    Summary s;
+    s.set("feedzone_version", fz::version);
+    Summary cs;
+    cs.set("path", opt.case_path.empty() ? c.file().string() : opt.case_path);
+    cs.set("hash", c.hash());
+    s.set("case", cs);
+    s.set("threads", threads);
+    s.set("steps", sys.steps());
+    s.set("simulated_seconds", sys.time());
+    s.set("wall_seconds", wall);
+    s.set("particle_steps_per_second",
+          wall > 0 ? static_cast<double>(sys.particles().size()) * sys.steps() / wall : 0.0);
+    s.set("ledger", ledger(sys));
+    s.set("law", scene.law);
+    s.set("dt_s", scene.time_step.dt);
+    s.set("dt_stable_limit_s", scene.time_step.stable_limit);
+    s.set("neighbour_rebuilds", sys.stats().rebuilds);
+    s.set("contacts_final", sys.stats().contacts);
+    s.set("wall_contacts_final", sys.stats().wall_contacts);
+    s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
+    s.set("kinetic_energy_max_J", ke_max);
+    s.write(out.path("summary.json"));
+    out.commit();
+    fmt::print("feedzone: results in {}\n", out.dir().string());
+  } catch (const std::exception& e) {
+    out.fail(e);
+  }
+  return 0;
 }
 
 }  // namespace fz::coupling

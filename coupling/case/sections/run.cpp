@@ -15,8 +15,9 @@ SectionSpec run_section() {
               {"run.dt", ValueType::Real, "s", 0.0, Range::at_least(0),
                "Time step; 0 = automatic (dt_fraction times the shortest contact duration, from "
                "the stiffest spring k2 and the smallest mass)."},
-              {"run.dt_fraction", ValueType::Real, "", 0.02, Range::open_closed(0, 0.5),
-               "Automatic time step as a fraction of the shortest contact duration."},
+              {"run.dt_fraction", ValueType::Real, "", 0.05, Range::open_closed(0, 0.5),
+               "Automatic time step as a fraction of the shortest contact duration pi sqrt(m_eff/k2) "
+               "(0.05 gives the seed's 1e-5 s for 3 mm HDPE at k1 = 375 N/m, e = 0.5)."},
               {"run.allow_unstable_dt", ValueType::Boolean, "-", false, Range::any(),
                "Run even when dt exceeds the stable limit (otherwise such a dt is refused)."},
               {"run.seed", ValueType::Integer, "", std::int64_t{1}, Range::at_least(0),

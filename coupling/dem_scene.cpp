@@ -1,0 +1,113 @@
+// Case -> DEM system.
+#include "coupling/dem_scene.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/core.h>
+
+#include "dem/engine/insertion.hpp"
+
+namespace fz::coupling {
+
+namespace {
+
+dem::ContactLaw make_law(const Case& c) {
+  dem::ContactInputs in;
+  in.stiffness = c.real("contact.stiffness");
+  in.restitution = c.real("contact.restitution");
+  in.tangential_ratio = c.real("contact.tangential_stiffness_ratio");
+  in.gamma = c.real("contact.gamma");
+  return dem::find_law(c.text("contact.law"))->make(in);  // the schema admits only table names
+}
+
+dem::Wall make_wall(const Case& c, std::size_t k) {
+  const std::string at = fmt::format("walls[{}].", k);
+  const std::string type = c.text(at + "type");
+  dem::Wall w;
+  w.name = c.text(at + "name");
+  if (w.name == "wall<i>") w.name = fmt::format("wall{}", k);
+  w.mu = c.real(at + "friction");
+  const dem::Vec3 point = c.vec3(at + "point");
+  if (type == "plane") {
+    w.shape = dem::Plane{point, c.vec3(at + "normal").normalized()};
+  } else if (type == "cylinder_inside") {
+    w.shape = dem::CylinderInside{point, c.vec3(at + "axis").normalized(), c.real(at + "radius")};
+  } else {
+    w.shape = dem::CylinderOutside{point, c.vec3(at + "axis").normalized(), c.real(at + "radius")};
+  }
+  return w;
+}
+
+dem::InsertRegion make_region(const Case& c) {
+  if (c.text("insert.shape") == "box") return dem::BoxRegion{c.vec3("insert.lo"), c.vec3("insert.hi")};
+  return dem::CylinderRegion{c.vec3("insert.center"), c.real("insert.radius"),
+                             c.real("insert.height")};
+}
+
+// Smallest pair effective mass the size distribution allows: two of the smallest spheres.
+double min_pair_mass(const Case& c) {
+  const double r = 0.5 * c.real("particles.diameter") * (1 - c.real("particles.diameter_spread"));
+  const double m = c.real("particles.density") * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return 0.5 * m;
+}
+
+}  // namespace
+
+DemScene build_dem_scene(const Case& c) {
+  const dem::ContactLaw law = make_law(c);
+  const double m_eff = min_pair_mass(c);
+  TimeStepInfo ts;
+  ts.contact_time = dem::stiff_contact_time(law, m_eff);
+  ts.stable_limit = dem::stable_time_step(law, m_eff);
+  ts.dt = c.real("run.dt");
+  ts.automatic = ts.dt == 0;
+  if (ts.automatic) ts.dt = c.real("run.dt_fraction") * ts.contact_time;
+  if (ts.dt > ts.stable_limit && !c.flag("run.allow_unstable_dt"))
+    throw InputError({fmt::format(
+        "{}: run.dt = {:.4g} s is above the stable limit {:.4g} s of the stiffest contact "
+        "(2 sqrt(m_eff/k) with m_eff = {:.4g} kg, contact time {:.4g} s); choose dt <= {:.4g} s "
+        "or set run.allow_unstable_dt = true",
+        c.where(ts.automatic ? "run.dt_fraction" : "run.dt"), ts.dt, ts.stable_limit, m_eff,
+        ts.contact_time, ts.stable_limit)});
+
+  const double d_max = c.real("particles.diameter") * (1 + c.real("particles.diameter_spread"));
+  dem::SystemSettings s;
+  s.dt = ts.dt;
+  s.gravity = c.vec3("run.gravity");
+  s.mu = c.real("contact.friction");
+  s.skin = c.real("neighbours.skin") * d_max;
+  s.cell_factor = c.real("neighbours.cell_size_factor");
+  DemScene scene{dem::System(law, s), ts, c.text("contact.law")};
+
+  for (std::size_t k = 0; k < c.count("walls"); ++k) scene.system.add_wall(make_wall(c, k));
+
+  dem::InsertRequest req;
+  req.region = make_region(c);
+  req.count = static_cast<std::uint64_t>(c.integer("particles.count"));
+  req.diameter = c.real("particles.diameter");
+  req.spread = c.real("particles.diameter_spread");
+  req.density = c.real("particles.density");
+  req.velocity = c.vec3("particles.velocity");
+  req.max_attempts = static_cast<std::uint64_t>(c.integer("insert.max_attempts"));
+  const double region_volume = dem::region_volume(req.region);
+  const double d = req.diameter;
+  const double fraction =
+      static_cast<double>(req.count) * std::numbers::pi / 6 * d * d * d / region_volume;
+  if (fraction > 0.38)  // random sequential addition of spheres jams at 0.384 (Feder 1980)
+    throw InputError({fmt::format(
+        "{}: particles.count = {} asks a volume fraction {:.3f} of the insert region, above the "
+        "0.38 random insertion can reach; enlarge the region or lower the count",
+        c.where("particles.count"), req.count, fraction)});
+  dem::Random rng(static_cast<std::uint64_t>(c.integer("run.seed")));
+  const auto placed = dem::insert_random(scene.system, req, rng);
+  if (placed.inserted < req.count)
+    throw InputError({fmt::format(
+        "{}: particles.count = {} does not fit the insert region: only {} placed without overlap "
+        "in {} tries each (asked volume fraction {:.3f}; random insertion jams near 0.38 and slows "
+        "well before, keep it below about 0.3); enlarge the region or lower the count",
+        c.where("particles.count"), req.count, placed.inserted, req.max_attempts, fraction)});
+  return scene;
+}
+
+}  // namespace fz::coupling
