@@ -57,3 +57,4 @@ add_subdirectory(coupling)
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(bench)
