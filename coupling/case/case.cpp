@@ -408,7 +408,7 @@ void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* 
               s->replace(p, 3, std::to_string(*index));
           }
           c_.entries_[full] = Case::Entry{&spec, std::move(v), "default", false};
-        } else {
+        } else if (!spec.optional) {
           error(fmt::format("{}: missing required key {} ({}): {}", table_where, full,
                             spec_summary(spec), spec.doc));
         }

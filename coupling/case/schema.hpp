@@ -64,6 +64,8 @@ struct KeySpec {
   Range range{};
   std::string doc{};
   std::optional<Condition> only_when{};  // nullopt = always applies
+  bool optional = false;  // with def = nullopt: may be left out, and then has no value
+                          // (Case::has is false); for either-or keys checked by a CrossCheck
 
   std::string section() const;  // "run", or "walls" for "walls[].radius"
   std::string name() const;     // "duration", "radius"

@@ -29,7 +29,9 @@ std::string schema_markdown() {
       "component. "
       "A key marked *only when* applies only for the given value of another key of the same table; "
       "giving it "
-      "otherwise is an error; \"required\" means required wherever the key applies. Unit `-`: "
+      "otherwise is an error; \"required\" means required wherever the key applies; "
+      "\"optional\" means the key may be left out (the section's cross-key checks say when it is "
+      "needed). Unit `-`: "
       "dimensionless, or not a quantity.\n";
   for (const auto& s : schema()) {
     md += fmt::format("\n## {}\n\n{}{}\n\n", s.array ? "[[" + s.name + "]]" : "[" + s.name + "]",
@@ -51,7 +53,9 @@ std::string schema_markdown() {
       const std::string unit = k.unit.empty() ? "-" : k.unit;  // "-": dimensionless or no unit
       md += fmt::format(
           "| `{}` | {} | {} | {} | {} | {} |\n", k.name(), to_string(k.type), cell(unit),
-          k.def ? fmt::format("`{}`", cell(format_value(*k.def, k.type))) : std::string("required"),
+          k.def        ? fmt::format("`{}`", cell(format_value(*k.def, k.type)))
+          : k.optional ? std::string("optional")
+                       : std::string("required"),
           k.range.empty() ? std::string("any") : cell(k.range.describe()), cell(doc));
     }
   }
