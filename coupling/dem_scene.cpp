@@ -55,6 +55,17 @@ double min_pair_mass(const Case& c) {
 }  // namespace
 
 DemScene build_dem_scene(const Case& c) {
+  // [run], [particles], [insert] and [contact] are optional in the schema (a plug-only case has
+  // none of them) but a DEM scene needs every one.
+  std::string missing;
+  for (const char* section : {"run", "particles", "insert", "contact"})
+    if (!c.declared(section)) missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
+  if (!missing.empty())
+    throw InputError({fmt::format(
+        "{}: missing {}: a DEM run needs [run], [particles], [insert] and [contact] (a case with "
+        "only the [plug*] sections runs with `feedzone plug`)",
+        c.file().string(), missing)});
+
   const dem::ContactLaw law = make_law(c);
   const double m_eff = min_pair_mass(c);
   TimeStepInfo ts;

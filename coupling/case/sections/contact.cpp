@@ -6,6 +6,7 @@ namespace fz::coupling {
 SectionSpec contact_section() {
   return {
       .name = "contact",
+      .optional = true,  // a plug-only case has no DEM; feedzone run demands it (dem_scene.cpp)
       .doc = "Contact law (Walton-Braun or linear spring-dashpot) and its parameters.",
       .keys =
           {

@@ -25,6 +25,7 @@ SectionSpec insert_section() {
   const Condition cylinder{"shape", {"cylinder"}};
   return {
       .name = "insert",
+      .optional = true,  // a plug-only case has no DEM; feedzone run demands it (dem_scene.cpp)
       .doc = "Where the particles are inserted (random positions without overlaps).",
       .keys =
           {

@@ -7,6 +7,7 @@ SectionSpec particles_section() {
   using V = std::vector<double>;
   return {
       .name = "particles",
+      .optional = true,  // a plug-only case has no DEM; feedzone run demands it (dem_scene.cpp)
       .doc = "The pellets: number, size, density, initial velocity.",
       .keys =
           {

@@ -7,6 +7,7 @@ SectionSpec run_section() {
   using V = std::vector<double>;
   return {
       .name = "run",
+      .optional = true,  // a plug-only case has no DEM; feedzone run demands it (dem_scene.cpp)
       .doc = "Simulated time, time step, seed, gravity.",
       .keys =
           {
