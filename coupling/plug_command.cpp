@@ -1,11 +1,12 @@
-// `feedzone plug`: reads the [plug] section of a case (load_plug_case, toml++ for now, isolated so
-// that it can move onto the coupling/case schema), solves the plug section with fz::plug, prints
-// the figures and writes summary.json, profile.csv, profile.h5 and a pressure plot.
+// `feedzone plug`: reads the [plug*] sections of a case through the declared schema (Case::load;
+// coupling/case/sections/plug*.cpp), solves the plug section with fz::plug, prints the figures
+// and writes summary.json, profile.csv, profile.h5 and a pressure plot.
 #include "coupling/plug_command.hpp"
 
+#include <fmt/format.h>
 #include <hdf5.h>
-#include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,9 +14,6 @@
 #include <iostream>
 #include <numbers>
 #include <optional>
-#include <set>
-#include <sstream>
-#include <toml++/toml.h>
 
 #include "coupling/case/case.hpp"
 #include "coupling/output/output_dir.hpp"
@@ -28,317 +26,173 @@ namespace fz::coupling {
 namespace {
 
 using fz::plug::PlugInput;
+using fz::plug::Table1D;
 
-// ----------------------------------------------------------------------------------------------
-// Case reading: one helper that knows file, line and key, and remembers which keys were read so
-// that every other key is an error.
-class TomlReader {
- public:
-  TomlReader(std::string file, const toml::table& root) : file_(std::move(file)), root_(root) {}
+// The sections a plug case cannot do without (the others have defaults throughout).
+constexpr const char* required_sections[] = {"plug", "plug_geometry", "plug_operation",
+                                             "plug_friction", "plug_bulk_density"};
 
-  std::string where(const toml::node* n) const {
-    if (n == nullptr) return file_;
-    const toml::source_region& s = n->source();
-    if (!s.path) return "--set";
-    return file_ + ":" + std::to_string(s.begin.line) + ":" + std::to_string(s.begin.column);
-  }
-  void error(const toml::node* n, const std::string& key, const std::string& msg) {
-    errors_.push_back(where(n) + ": " + key + ": " + msg);
-  }
-  const toml::node* get(const std::string& key) {
-    used_.insert(key);
-    return root_.at_path(key).node();
-  }
-  bool has(const std::string& key) const { return root_.at_path(key).node() != nullptr; }
-
-  // A real number (integers accepted) in [lo, hi] (open ends when the flags say so).
-  std::optional<double> real(const std::string& key, std::optional<double> def, double lo, double hi,
-                             bool lo_open, const char* unit) {
-    const toml::node* n = get(key);
-    if (n == nullptr) {
-      if (!def) error(nullptr, key, std::string("missing (a number in ") + unit + ")");
-      return def;
-    }
-    if (!n->is_number()) {
-      error(n, key, std::string("expected a number") + (*unit ? std::string(" [") + unit + "]" : "") +
-                        ", got " + type_name(*n));
-      return def;
-    }
-    const double v = n->value<double>().value_or(0.0);
-    if (!std::isfinite(v) || (lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-      std::ostringstream m;
-      m << "= " << v << " out of range " << (lo_open ? "(" : "[") << lo << ", " << hi << "] " << unit;
-      error(n, key, m.str());
-      return def;
-    }
-    return v;
-  }
-  std::optional<long> integer(const std::string& key, long def, long lo, long hi) {
-    const toml::node* n = get(key);
-    if (n == nullptr) return def;
-    if (!n->is_integer()) {
-      error(n, key, std::string("expected an integer, got ") + type_name(*n));
-      return def;
-    }
-    const long v = static_cast<long>(n->value<int64_t>().value_or(0));
-    if (v < lo || v > hi) {
-      error(n, key, "= " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " +
-                        std::to_string(hi) + "]");
-      return def;
-    }
-    return v;
-  }
-  std::string choice(const std::string& key, const std::string& def, std::initializer_list<const char*> allowed) {
-    const toml::node* n = get(key);
-    if (n == nullptr) return def;
-    std::string list;
-    for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
-    if (!n->is_string()) {
-      error(n, key, "expected a string (one of " + list + "), got " + type_name(*n));
-      return def;
-    }
-    const std::string v = n->value<std::string>().value_or("");
-    for (const char* a : allowed) {
-      if (v == a) return v;
-    }
-    error(n, key, "\"" + v + "\" is not one of " + list);
-    return def;
-  }
-  // A list of numbers, each in [lo, hi].
-  std::vector<double> reals(const std::string& key, double lo, double hi, const char* unit) {
-    std::vector<double> out;
-    const toml::node* n = get(key);
-    if (n == nullptr) {
-      error(nullptr, key, std::string("missing (a list of numbers in ") + unit + ")");
-      return out;
-    }
-    const toml::array* a = n->as_array();
-    if (a == nullptr || a->empty()) {
-      error(n, key, std::string("expected a non-empty list of numbers [") + unit + "]");
-      return out;
-    }
-    for (const toml::node& e : *a) {
-      const double v = e.value<double>().value_or(std::nan(""));
-      if (!e.is_number() || !(v >= lo && v <= hi)) {
-        std::ostringstream m;
-        m << "every entry must be a number in [" << lo << ", " << hi << "] " << unit;
-        error(&e, key, m.str());
-        return {};
-      }
-      out.push_back(v);
-    }
-    return out;
-  }
-  // Every key present under the tables we know but never read is an error.
-  void check_unknown(const toml::table& t, const std::string& prefix) {
-    for (auto&& [k, v] : t) {
-      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      if (v.is_table() && known_tables_.count(key) != 0) {
-        check_unknown(*v.as_table(), key);
-      } else if (used_.count(key) == 0) {
-        error(&v, key, "unknown key");
-      }
-    }
-  }
-  void table_is_known(const std::string& key) { known_tables_.insert(key); }
-  std::vector<std::string>& errors() { return errors_; }
-
- private:
-  static std::string type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "a list";
-      case toml::node_type::table: return "a table";
-      default: return "a date/time";
-    }
-  }
-  std::string file_;
-  const toml::table& root_;
-  std::set<std::string> used_;
-  std::set<std::string> known_tables_;
-  std::vector<std::string> errors_;
-};
-
-// A quantity given as a number or as a table { <abscissa> = [...], value = [...] }.
-fz::plug::Table1D read_profile(TomlReader& r, const std::string& key, const std::string& abscissa,
-                               double lo, bool lo_open, double hi, const char* unit,
-                               const char* abscissa_unit, double a_lo, double a_hi) {
-  const std::string name = key.substr(key.rfind('.') + 1);
-  if (r.has(key) && r.get(key)->is_table()) {
-    r.table_is_known(key);
-    const std::vector<double> x = r.reals(key + "." + abscissa, a_lo, a_hi, abscissa_unit);
-    const std::vector<double> y = r.reals(key + ".value", lo, hi, unit);
-    if (x.empty() || y.empty()) return fz::plug::Table1D::constant(lo, key);
-    try {
-      return fz::plug::Table1D(x, y, key);
-    } catch (const fz::plug::InputError& e) {
-      r.error(r.get(key), key, e.what());
-      return fz::plug::Table1D::constant(lo, key);
-    }
-  }
-  const std::optional<double> v = r.real(key, std::nullopt, lo, hi, lo_open, unit);
-  return fz::plug::Table1D::constant(v.value_or(hi), key);
+// K as a constant, or the table K_value against K_<abscissa> (the section's CrossCheck has made
+// sure exactly one form is given, with matching lengths). The case key names the table in
+// fz::plug's messages.
+Table1D constant_or_table(const Case& c, const std::string& key, const std::string& abscissa) {
+  if (c.has(key)) return Table1D::constant(c.real(key), key);
+  return Table1D(c.reals(key + "_" + abscissa), c.reals(key + "_value"), key);
 }
 
-void apply_override(toml::table& root, const std::string& ov) {
-  const auto eq = ov.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw fz::plug::InputError("--set " + ov + ": expected key=value");
+fz::plug::FrictionLaw friction(const Case& c, const std::string& key) {
+  if (c.has(key + "_temperature"))
+    return fz::plug::FrictionLaw::of_temperature(
+        Table1D(c.reals(key + "_temperature"), c.reals(key + "_value"), key),
+        constant_or_table(c, "plug_friction.temperature_profile", "position"));
+  return fz::plug::FrictionLaw::of_position(constant_or_table(c, key, "position"));
+}
+
+fz::plug::BulkDensityLaw bulk_density(const Case& c) {
+  const std::string& law = c.text("plug_bulk_density.law");
+  if (law == "exponential")
+    return fz::plug::BulkDensityLaw::exponential(c.real("plug_bulk_density.rho_0"),
+                                                 c.real("plug_bulk_density.rho_inf"),
+                                                 c.real("plug_bulk_density.p_ref"));
+  if (law == "table")
+    return fz::plug::BulkDensityLaw::table(Table1D(c.reals("plug_bulk_density.pressure"),
+                                                   c.reals("plug_bulk_density.density"),
+                                                   "plug_bulk_density.density"));
+  return fz::plug::BulkDensityLaw::constant(c.real("plug_bulk_density.value"));
+}
+
+// fz::plug names its inputs by their PlugInput names; the case key each one comes from.
+constexpr std::pair<const char*, const char*> plug_input_keys[] = {
+    {"mass_flow_rel_tol", "plug_solver.mass_flow_rel_tol"},
+    {"mass_flow", "plug.mass_flow"},
+    {"pressure_out", "plug.pressure_out"},
+    {"pressure_in", "plug.pressure_in"},
+    {"max_pressure", "plug.max_pressure"},
+    {"profile_points", "plug.profile_points"},
+    {"screw_speed", "plug_operation.screw_speed_rpm"},
+    {"barrel_friction", "plug_friction.barrel"},
+    {"screw_friction", "plug_friction.screw"},
+    {"barrel_diameter", "plug_geometry.barrel_diameter"},
+    {"flight_width", "plug_geometry.flight_width"},
+    {"flights", "plug_geometry.flights"},
+    {"lead", "plug_geometry.lead"},
+    {"length", "plug_geometry.length"},
+    {"bulk_density.rho_inf", "plug_bulk_density.rho_inf"},
+    {"bulk_density.p_ref", "plug_bulk_density.p_ref"},
+    {"stress_ratio_barrel", "plug_stress_ratios.barrel"},
+    {"stress_ratio_root", "plug_stress_ratios.root"},
+    {"stress_ratio_flight", "plug_stress_ratios.flight"},
+    {"solver.rel_tol", "plug_solver.rel_tol"},
+    {"solver.abs_tol", "plug_solver.abs_tol"},
+    {"solver.max_steps", "plug_solver.max_steps"},
+    {"solver.max_step", "plug_solver.max_step"},
+};
+
+bool word_char(char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; }
+
+// A refusal from fz::plug as an InputError of the case: prefixed with the file, line and key of
+// the input it names (its first word, or the first "name =" / "name f_" in it), else the file.
+InputError case_error(const Case& c, const std::string& message) {
+  std::string key;
+  std::size_t best = std::string::npos;
+  auto consider = [&](const std::string& token, const std::string& case_key) {
+    for (std::size_t at = message.find(token); at != std::string::npos;
+         at = message.find(token, at + 1)) {
+      const std::size_t end = at + token.size();
+      if ((at > 0 && word_char(message[at - 1])) || (end < message.size() && word_char(message[end])))
+        continue;
+      const std::string rest = message.substr(end, 3);
+      if (at != 0 && rest != " = " && rest != " f_" && rest.substr(0, 1) != ":") continue;
+      if (at < best) best = at, key = case_key;
+      return;
+    }
+  };
+  for (const auto& [name, case_key] : plug_input_keys) consider(name, case_key);
+  for (const char* k : {"plug_geometry.channel_depth", "plug_friction.barrel",
+                        "plug_friction.screw", "plug_friction.temperature_profile",
+                        "plug_bulk_density.density"})
+    consider(k, k);
+  if (key.empty()) return InputError({fmt::format("{}: {}", c.file().string(), message)});
+  if (!c.has(key) && c.has(key + "_value")) key += "_value";
+  const std::string w = c.where(key);
+  if (w == "--set") return InputError({fmt::format("{}: --set {}: {}", c.file().string(), key, message)});
+  if (w == "default")
+    return InputError({fmt::format("{}: {} (default): {}", c.file().string(), key, message)});
+  return InputError({fmt::format("{}: {}: {}", w, key, message)});
+}
+
+PlugCase build_plug_case(const Case& c) {
+  std::string missing;
+  for (const char* s : required_sections)
+    if (!c.declared(s)) missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", s);
+  if (!missing.empty())
+    throw InputError({fmt::format(
+        "{}: missing {}: feedzone plug needs [plug], [plug_geometry], [plug_operation], "
+        "[plug_friction] and [plug_bulk_density] (docs/parameters.md)",
+        c.file().string(), missing)});
+
+  PlugCase pc;
+  pc.case_hash = c.hash();
+  PlugInput& in = pc.input;
+  in.model = c.text("plug.model") == "tadmor_klein" ? fz::plug::PlugModel::tadmor_klein
+                                                    : fz::plug::PlugModel::darnell_mol;
+  in.pressure_in = c.real("plug.pressure_in");
+  in.max_pressure = c.real("plug.max_pressure");
+  in.profile_points = static_cast<int>(c.integer("plug.profile_points"));
+  if (c.has("plug.mass_flow")) {
+    pc.mode = PlugCase::Mode::mass_flow;
+    pc.mass_flow = c.real("plug.mass_flow");
+  } else if (c.real("plug.pressure_out") == in.pressure_in) {
+    pc.mode = PlugCase::Mode::open_discharge;  // no pressure rise asked: G = G0
+  } else {
+    pc.mode = PlugCase::Mode::pressure_out;
+    pc.pressure_out = c.real("plug.pressure_out");
   }
-  const std::string key = ov.substr(0, eq), text = ov.substr(eq + 1);
-  toml::table* t = &root;
-  std::size_t start = 0;
-  for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', start)) {
-    const std::string part = key.substr(start, dot - start);
-    if (!t->contains(part)) t->insert(part, toml::table{});
-    t = (*t)[part].as_table();
-    if (t == nullptr) throw fz::plug::InputError("--set " + ov + ": " + part + " is not a table");
-    start = dot + 1;
+
+  auto& g = in.geometry;
+  g.flow_area = c.text("plug.flow_area") == "annulus" ? fz::plug::FlowArea::annulus
+                                                      : fz::plug::FlowArea::channel;
+  g.barrel_diameter = c.real("plug_geometry.barrel_diameter");
+  g.lead = c.real("plug_geometry.lead");
+  g.flight_width = c.real("plug_geometry.flight_width");
+  g.flights = static_cast<int>(c.integer("plug_geometry.flights"));
+  g.length = c.real("plug_geometry.length");
+
+  in.screw_speed = c.real("plug_operation.screw_speed_rpm") / 60.0;  // rev/s
+
+  if (c.declared("plug_stress_ratios")) {
+    in.stress_ratios.barrel = c.real("plug_stress_ratios.barrel");
+    in.stress_ratios.root = c.real("plug_stress_ratios.root");
+    in.stress_ratios.flight = c.real("plug_stress_ratios.flight");
   }
-  const std::string leaf = key.substr(start);
+
+  if (c.declared("plug_solver")) {
+    in.ode.method = c.text("plug_solver.method") == "bdf" ? fz::plug::CvodeOptions::Method::bdf
+                                                         : fz::plug::CvodeOptions::Method::adams;
+    in.ode.rel_tol = c.real("plug_solver.rel_tol");
+    in.ode.abs_tol = c.real("plug_solver.abs_tol");
+    in.ode.max_steps = static_cast<long>(c.integer("plug_solver.max_steps"));
+    in.ode.max_step = c.real("plug_solver.max_step");
+    in.mass_flow_rel_tol = c.real("plug_solver.mass_flow_rel_tol");
+  }
+
   try {
-    toml::table parsed = toml::parse("v = " + text);
-    t->insert_or_assign(leaf, *parsed.get("v"));
-  } catch (const toml::parse_error&) {
-    t->insert_or_assign(leaf, text);  // a bare word is a string
+    g.depth = constant_or_table(c, "plug_geometry.channel_depth", "position");
+    in.barrel_friction = friction(c, "plug_friction.barrel");
+    in.screw_friction = friction(c, "plug_friction.screw");
+    in.bulk_density = bulk_density(c);
+    in.validate();  // the physics' own limits (names the input and the limit)
+  } catch (const fz::plug::InputError& e) {
+    throw case_error(c, e.what());
   }
+  return pc;
 }
 
 }  // namespace
 
-PlugCase load_plug_case(const std::filesystem::path& case_file, const std::vector<std::string>& overrides) {
-  toml::table root;
-  const std::string file = case_file.string();
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-      << e.description();
-    throw fz::plug::InputError(m.str());
-  }
-  for (const std::string& ov : overrides) apply_override(root, ov);
-
-  TomlReader r(file, root);
-  PlugCase pc;
-  PlugInput& in = pc.input;
-  if (!root.contains("plug") || !root["plug"].is_table()) {
-    throw fz::plug::InputError(file + ": missing [plug] section");
-  }
-  for (const char* t : {"plug", "plug.geometry", "plug.operation", "plug.friction", "plug.bulk_density",
-                        "plug.stress_ratios", "plug.solver"}) {
-    r.table_is_known(t);
-  }
-
-  const std::string model = r.choice("plug.model", "darnell_mol", {"darnell_mol", "tadmor_klein"});
-  in.model = model == "tadmor_klein" ? fz::plug::PlugModel::tadmor_klein : fz::plug::PlugModel::darnell_mol;
-  in.geometry.flow_area = r.choice("plug.flow_area", "channel", {"channel", "annulus"}) == "annulus"
-                              ? fz::plug::FlowArea::annulus
-                              : fz::plug::FlowArea::channel;
-  in.pressure_in = r.real("plug.pressure_in", std::nullopt, 0.0, 1e12, true, "Pa").value_or(1.0);
-  in.max_pressure = r.real("plug.max_pressure", 1e9, 0.0, 1e15, true, "Pa").value_or(1e9);
-  in.profile_points = static_cast<int>(r.integer("plug.profile_points", 101, 2, 100000).value_or(101));
-  const bool has_G = r.has("plug.mass_flow"), has_P = r.has("plug.pressure_out");
-  if (has_G && has_P) {
-    r.error(r.get("plug.pressure_out"), "plug.pressure_out",
-            "give either plug.mass_flow or plug.pressure_out, not both");
-  }
-  if (has_G) {
-    pc.mode = PlugCase::Mode::mass_flow;
-    pc.mass_flow = r.real("plug.mass_flow", std::nullopt, 0.0, 1e3, true, "kg/s").value_or(1.0);
-  } else if (has_P) {
-    pc.mode = PlugCase::Mode::pressure_out;
-    pc.pressure_out = r.real("plug.pressure_out", std::nullopt, 0.0, 1e15, true, "Pa").value_or(1.0);
-  }
-
-  // [plug.geometry]
-  auto& g = in.geometry;
-  g.barrel_diameter = r.real("plug.geometry.barrel_diameter", std::nullopt, 0.0, 10.0, true, "m").value_or(1.0);
-  g.lead = r.real("plug.geometry.lead", std::nullopt, 0.0, 10.0, true, "m").value_or(1.0);
-  g.flight_width = r.real("plug.geometry.flight_width", std::nullopt, 0.0, 10.0, false, "m").value_or(0.0);
-  g.flights = static_cast<int>(r.integer("plug.geometry.flights", 1, 1, 16).value_or(1));
-  g.length = r.real("plug.geometry.length", std::nullopt, 0.0, 1e3, true, "m").value_or(1.0);
-  g.depth = read_profile(r, "plug.geometry.channel_depth", "position", 0.0, true, 10.0, "m", "m", 0.0, 1e3);
-
-  // [plug.operation]
-  in.screw_speed = r.real("plug.operation.screw_speed_rpm", std::nullopt, 0.0, 6000.0, true, "rpm").value_or(60.0) / 60.0;
-
-  // [plug.friction]: constant, table against position, or against temperature with a profile
-  auto friction = [&](const std::string& key) {
-    const std::string tkey = key + ".temperature";
-    if (r.has(key) && r.get(key)->is_table() && r.has(tkey)) {
-      r.table_is_known(key);
-      const std::vector<double> T = r.reals(tkey, 0.0, 1e4, "K");
-      const std::vector<double> f = r.reals(key + ".value", 0.0, 10.0, "");
-      const fz::plug::Table1D T_of_l =
-          read_profile(r, "plug.friction.temperature_profile", "position", 0.0, true, 1e4, "K", "m", 0.0, 1e3);
-      if (T.empty() || f.empty()) return fz::plug::FrictionLaw::constant(0.1, key);
-      try {
-        return fz::plug::FrictionLaw::of_temperature(fz::plug::Table1D(T, f, key), T_of_l);
-      } catch (const fz::plug::InputError& e) {
-        r.error(r.get(key), key, e.what());
-        return fz::plug::FrictionLaw::constant(0.1, key);
-      }
-    }
-    return fz::plug::FrictionLaw::of_position(read_profile(r, key, "position", 0.0, false, 10.0, "", "m", 0.0, 1e3));
-  };
-  in.barrel_friction = friction("plug.friction.barrel");
-  in.screw_friction = friction("plug.friction.screw");
-
-  // [plug.bulk_density]
-  const std::string law = r.choice("plug.bulk_density.law", "constant", {"constant", "exponential", "table"});
-  try {
-    if (law == "constant") {
-      in.bulk_density = fz::plug::BulkDensityLaw::constant(
-          r.real("plug.bulk_density.value", std::nullopt, 0.0, 2.5e4, true, "kg/m^3").value_or(500.0));
-    } else if (law == "exponential") {
-      const double rho0 = r.real("plug.bulk_density.rho_0", std::nullopt, 0.0, 2.5e4, true, "kg/m^3").value_or(500.0);
-      const double rhoi = r.real("plug.bulk_density.rho_inf", std::nullopt, 0.0, 2.5e4, true, "kg/m^3").value_or(500.0);
-      const double pref = r.real("plug.bulk_density.p_ref", std::nullopt, 0.0, 1e12, true, "Pa").value_or(1.0);
-      in.bulk_density = fz::plug::BulkDensityLaw::exponential(rho0, rhoi, pref);
-    } else {
-      const std::vector<double> P = r.reals("plug.bulk_density.pressure", 0.0, 1e15, "Pa");
-      const std::vector<double> rho = r.reals("plug.bulk_density.density", 0.0, 2.5e4, "kg/m^3");
-      if (!P.empty() && !rho.empty()) {
-        in.bulk_density = fz::plug::BulkDensityLaw::table(fz::plug::Table1D(P, rho, "plug.bulk_density"));
-      }
-    }
-  } catch (const fz::plug::InputError& e) {
-    r.error(r.get("plug.bulk_density.law"), "plug.bulk_density", e.what());
-  }
-
-  // [plug.stress_ratios] (Tadmor–Klein only)
-  if (in.model == fz::plug::PlugModel::tadmor_klein) {
-    in.stress_ratios.barrel = r.real("plug.stress_ratios.barrel", 1.0, 0.0, 10.0, true, "").value_or(1.0);
-    in.stress_ratios.root = r.real("plug.stress_ratios.root", 1.0, 0.0, 10.0, true, "").value_or(1.0);
-    in.stress_ratios.flight = r.real("plug.stress_ratios.flight", 1.0, 0.0, 10.0, true, "").value_or(1.0);
-  } else if (r.has("plug.stress_ratios")) {
-    r.get("plug.stress_ratios");
-    r.error(root.at_path("plug.stress_ratios").node(), "plug.stress_ratios",
-            "applies only to model = \"tadmor_klein\" (Darnell–Mol is isotropic)");
-  }
-
-  // [plug.solver]
-  in.ode.method = r.choice("plug.solver.method", "adams", {"adams", "bdf"}) == "bdf"
-                      ? fz::plug::CvodeOptions::Method::bdf
-                      : fz::plug::CvodeOptions::Method::adams;
-  in.ode.rel_tol = r.real("plug.solver.rel_tol", 1e-10, 0.0, 1e-2, true, "").value_or(1e-10);
-  in.ode.abs_tol = r.real("plug.solver.abs_tol", 1e-12, 0.0, 1.0, true, "").value_or(1e-12);
-  in.ode.max_steps = r.integer("plug.solver.max_steps", 100000, 1, 100000000).value_or(100000);
-  in.ode.max_step = r.real("plug.solver.max_step", 0.0, 0.0, 1e3, false, "m").value_or(0.0);
-  in.mass_flow_rel_tol = r.real("plug.solver.mass_flow_rel_tol", 1e-12, 0.0, 1e-2, true, "").value_or(1e-12);
-
-  r.check_unknown(root, "");
-  if (!r.errors().empty()) {
-    std::string all;
-    for (const std::string& e : r.errors()) all += (all.empty() ? "" : "\n") + e;
-    throw fz::plug::InputError(all);
-  }
-  in.validate();  // cross-key physics checks (names the input and the limit)
-  return pc;
+PlugCase load_plug_case(const std::filesystem::path& case_file,
+                        const std::vector<std::string>& overrides) {
+  return build_plug_case(Case::load(case_file, overrides));
 }
 
 namespace {
@@ -490,17 +344,26 @@ std::string mode_name(PlugCase::Mode m) {
 int run(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, bool force,
         const std::vector<std::string>& overrides) {
   OutputDir::check(out_dir, force);  // refuse before solving
-  const PlugCase pc = load_plug_case(case_file, overrides);
+  const Case c = Case::load(case_file, overrides);
+  const PlugCase pc = build_plug_case(c);
   const PlugInput& in = pc.input;
   constexpr double rad2deg = 180.0 / std::numbers::pi;
 
   fz::plug::PlugSolution s;
-  switch (pc.mode) {
-    case PlugCase::Mode::open_discharge:
-      s = fz::plug::solve_given_mass_flow(in, fz::plug::open_discharge(in).mass_flow);
-      break;
-    case PlugCase::Mode::mass_flow: s = fz::plug::solve_given_mass_flow(in, pc.mass_flow); break;
-    case PlugCase::Mode::pressure_out: s = fz::plug::solve_given_end_pressure(in, pc.pressure_out); break;
+  try {
+    switch (pc.mode) {
+      case PlugCase::Mode::open_discharge:
+        s = fz::plug::solve_given_mass_flow(in, fz::plug::open_discharge(in).mass_flow);
+        break;
+      case PlugCase::Mode::mass_flow:
+        s = fz::plug::solve_given_mass_flow(in, pc.mass_flow);
+        break;
+      case PlugCase::Mode::pressure_out:
+        s = fz::plug::solve_given_end_pressure(in, pc.pressure_out);
+        break;
+    }
+  } catch (const fz::plug::InputError& e) {
+    throw case_error(c, e.what());  // nothing written yet
   }
 
   std::cout << "feedzone " << fz::version << " plug: " << fz::plug::to_string(in.model) << ", "
@@ -531,7 +394,10 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     sum.set("feedzone_version", fz::version);
     sum.set("model", fz::plug::to_string(in.model));
     sum.set("mode", mode_name(pc.mode));
-    sum.set("case_file", case_file.string());
+    Summary case_info;  // as feedzone run writes it
+    case_info.set("path", case_file.string());
+    case_info.set("hash", pc.case_hash);
+    sum.set("case", case_info);
     sum.set("mass_flow_kg_per_h", s.mass_flow * 3600.0);
     sum.set("specific_output_kg_per_h_per_rpm", s.specific_output);
     sum.set("conveying_angle_deg", s.conveying_angle_in * rad2deg);
@@ -575,17 +441,18 @@ int run_plug_command(const std::filesystem::path& case_file, const std::filesyst
                      const std::vector<std::string>& overrides) {
   try {
     return run(case_file, out_dir, force, overrides);
-  } catch (const fz::plug::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
   } catch (const fz::coupling::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    for (const std::string& line : e.errors()) std::cerr << "feedzone: error: " << line << "\n";
+    return 2;
+  } catch (const fz::plug::InputError& e) {  // not expected: build_plug_case and run convert them
+    std::cerr << "feedzone: error: " << case_file.string() << ": " << e.what() << "\n";
     return 2;
   } catch (const fz::plug::SolverError& e) {
-    std::cerr << "error: " << e.what() << " (flag " << e.flag() << ", l = " << e.position() << " m)\n";
+    std::cerr << "feedzone: error: " << e.what() << " (flag " << e.flag() << ", l = " << e.position()
+              << " m)\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "feedzone: error: " << e.what() << "\n";
     return 1;
   }
 }

@@ -11,19 +11,21 @@
 
 namespace fz::coupling {
 
-// What the [plug] section of a case asks for: the model inputs and which problem to solve.
+// What the [plug*] sections of a case ask for: the model inputs and which problem to solve.
 struct PlugCase {
   enum class Mode { open_discharge, mass_flow, pressure_out };
   fz::plug::PlugInput input;
-  Mode mode = Mode::open_discharge;
+  Mode mode = Mode::open_discharge;  // open_discharge: pressure_out = pressure_in
   double mass_flow = 0.0;     // [kg/s] when mode == mass_flow
   double pressure_out = 0.0;  // [Pa] when mode == pressure_out
+  std::string case_hash;      // Case::hash() of the resolved case
 };
 
-// Reads and validates the [plug] section of a TOML case file with toml++ (temporary home until
-// the plug keys join the schema in coupling/case/). overrides are "plug.key=value" (value parsed
-// as TOML, a bare word as a string). Unknown keys, wrong types, missing keys and out-of-range
-// values throw fz::plug::InputError listing every problem as "file:line:col: key: ...".
+// Reads the case with Case::load (the declared schema: [plug], [plug_geometry],
+// [plug_operation], [plug_friction], [plug_bulk_density], optional [plug_stress_ratios] and
+// [plug_solver]; overrides are --set "section.key=value") and builds the plug input. Every
+// problem, including a missing plug section and the physics' own limits (PlugInput::validate),
+// throws fz::coupling::InputError with file:line:col and key.
 PlugCase load_plug_case(const std::filesystem::path& case_file,
                         const std::vector<std::string>& overrides = {});
 
