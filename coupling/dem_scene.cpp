@@ -59,7 +59,8 @@ DemScene build_dem_scene(const Case& c) {
   // none of them) but a DEM scene needs every one.
   std::string missing;
   for (const char* section : {"run", "particles", "insert", "contact"})
-    if (!c.declared(section)) missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
+    if (!c.declared(section))
+      missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
   if (!missing.empty())
     throw InputError({fmt::format(
         "{}: missing {}: a DEM run needs [run], [particles], [insert] and [contact] (a case with "

@@ -26,11 +26,21 @@ SectionSpec plug_solver_section();
 
 const std::vector<SectionSpec>& schema() {
   static const std::vector<SectionSpec> table = {
-      run_section(),        particles_section(), insert_section(), contact_section(),
-      neighbours_section(), walls_section(),     output_section(),
+      run_section(),
+      particles_section(),
+      insert_section(),
+      contact_section(),
+      neighbours_section(),
+      walls_section(),
+      output_section(),
       // The solid-plug model (feedzone plug); every plug section is optional.
-      plug_section(), plug_geometry_section(), plug_operation_section(), plug_friction_section(),
-      plug_bulk_density_section(), plug_stress_ratios_section(), plug_solver_section(),
+      plug_section(),
+      plug_geometry_section(),
+      plug_operation_section(),
+      plug_friction_section(),
+      plug_bulk_density_section(),
+      plug_stress_ratios_section(),
+      plug_solver_section(),
   };
   return table;
 }

@@ -51,12 +51,12 @@ std::string schema_markdown() {
         doc = fmt::format("*Only when {} = {}.* {}", k.only_when->key, vals, doc);
       }
       const std::string unit = k.unit.empty() ? "-" : k.unit;  // "-": dimensionless or no unit
-      md += fmt::format(
-          "| `{}` | {} | {} | {} | {} | {} |\n", k.name(), to_string(k.type), cell(unit),
-          k.def        ? fmt::format("`{}`", cell(format_value(*k.def, k.type)))
-          : k.optional ? std::string("optional")
-                       : std::string("required"),
-          k.range.empty() ? std::string("any") : cell(k.range.describe()), cell(doc));
+      md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name(), to_string(k.type),
+                        cell(unit),
+                        k.def        ? fmt::format("`{}`", cell(format_value(*k.def, k.type)))
+                        : k.optional ? std::string("optional")
+                                     : std::string("required"),
+                        k.range.empty() ? std::string("any") : cell(k.range.describe()), cell(doc));
     }
   }
   return md;

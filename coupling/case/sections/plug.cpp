@@ -34,8 +34,9 @@ SectionSpec plug_section() {
   return {
       .name = "plug",
       .optional = true,
-      .doc = "Solid-plug model (`feedzone plug`): model, inlet pressure, end condition. Needs "
-             "[plug_geometry], [plug_operation], [plug_friction] and [plug_bulk_density].",
+      .doc =
+          "Solid-plug model (`feedzone plug`): model, inlet pressure, end condition. Needs "
+          "[plug_geometry], [plug_operation], [plug_friction] and [plug_bulk_density].",
       .keys =
           {
               {"plug.model", ValueType::String, "-", std::string("darnell_mol"),

@@ -19,9 +19,10 @@ static void check_bulk_density(const Case& c, std::vector<std::string>& errors) 
   const auto P = c.reals("plug_bulk_density.pressure");
   const auto rho = c.reals("plug_bulk_density.density");
   if (P.empty() || P.size() != rho.size()) {
-    errors.push_back(fmt::format("{}: plug_bulk_density.density has {} entries and .pressure has "
-                                 "{}: they must have the same, non-zero length",
-                                 c.where("plug_bulk_density.density"), rho.size(), P.size()));
+    errors.push_back(
+        fmt::format("{}: plug_bulk_density.density has {} entries and .pressure has "
+                    "{}: they must have the same, non-zero length",
+                    c.where("plug_bulk_density.density"), rho.size(), P.size()));
     return;
   }
   for (std::size_t i = 1; i < P.size(); ++i) {
@@ -32,9 +33,10 @@ static void check_bulk_density(const Case& c, std::vector<std::string>& errors) 
       return;
     }
     if (!(rho[i] >= rho[i - 1])) {
-      errors.push_back(fmt::format("{}: plug_bulk_density.density must not decrease with "
-                                   "pressure (entry {} = {} follows {})",
-                                   c.where("plug_bulk_density.density"), i, rho[i], rho[i - 1]));
+      errors.push_back(
+          fmt::format("{}: plug_bulk_density.density must not decrease with "
+                      "pressure (entry {} = {} follows {})",
+                      c.where("plug_bulk_density.density"), i, rho[i], rho[i - 1]));
       return;
     }
   }

@@ -25,10 +25,10 @@ inline void check_constant_or_table(const Case& c, std::vector<std::string>& err
   const bool constant = c.has(key), table = c.has(value_key);
   if (constant && (table || !given_x.empty())) {
     const std::string other = table ? value_key : given_x.front();
-    errors.push_back(fmt::format("{}: {} is given together with {} (at {}): give the constant {} "
-                                 "or the table {} with {}, not both",
-                                 c.where(key), key, other, c.where(other), key, value_key,
-                                 table_form));
+    errors.push_back(
+        fmt::format("{}: {} is given together with {} (at {}): give the constant {} "
+                    "or the table {} with {}, not both",
+                    c.where(key), key, other, c.where(other), key, value_key, table_form));
     return;
   }
   if (!constant && !table && given_x.empty()) {
@@ -43,17 +43,17 @@ inline void check_constant_or_table(const Case& c, std::vector<std::string>& err
     return;
   }
   if (given_x.size() != 1) {
-    errors.push_back(fmt::format("{}: {} needs exactly one abscissa, {}{}", c.where(value_key),
-                                 value_key, table_form,
-                                 given_x.empty() ? "" : fmt::format(" (got {} and {})", given_x[0],
-                                                                    given_x[1])));
+    errors.push_back(fmt::format(
+        "{}: {} needs exactly one abscissa, {}{}", c.where(value_key), value_key, table_form,
+        given_x.empty() ? "" : fmt::format(" (got {} and {})", given_x[0], given_x[1])));
     return;
   }
   const auto x = c.reals(given_x[0]), y = c.reals(value_key);
   if (x.empty() || x.size() != y.size()) {
-    errors.push_back(fmt::format("{}: {} has {} entries and {} has {}: they must have the same, "
-                                 "non-zero length",
-                                 c.where(value_key), value_key, y.size(), given_x[0], x.size()));
+    errors.push_back(
+        fmt::format("{}: {} has {} entries and {} has {}: they must have the same, "
+                    "non-zero length",
+                    c.where(value_key), value_key, y.size(), given_x[0], x.size()));
     return;
   }
   for (std::size_t i = 1; i < x.size(); ++i)

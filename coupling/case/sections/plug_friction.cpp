@@ -24,12 +24,13 @@ static void check_friction(const Case& c, std::vector<std::string>& errors) {
   } else if (profile) {
     const std::string key = c.has("plug_friction.temperature_profile")
                                 ? "plug_friction.temperature_profile"
-                                : c.has("plug_friction.temperature_profile_value")
-                                      ? "plug_friction.temperature_profile_value"
-                                      : "plug_friction.temperature_profile_position";
-    errors.push_back(fmt::format("{}: {} is given but no friction is a table against "
-                                 "temperature (barrel_temperature or screw_temperature)",
-                                 c.where(key), key));
+                            : c.has("plug_friction.temperature_profile_value")
+                                ? "plug_friction.temperature_profile_value"
+                                : "plug_friction.temperature_profile_position";
+    errors.push_back(
+        fmt::format("{}: {} is given but no friction is a table against "
+                    "temperature (barrel_temperature or screw_temperature)",
+                    c.where(key), key));
   }
 }
 
@@ -41,30 +42,32 @@ static void add_coefficient(std::vector<KeySpec>& keys, const std::string& name,
                   .type = ValueType::Real,
                   .unit = "",
                   .range = Range::closed(0, 10),
-                  .doc = "Constant " + what + ". Or give " + name +
-                         "_value against " + name + "_position or " + name + "_temperature.",
+                  .doc = "Constant " + what + ". Or give " + name + "_value against " + name +
+                         "_position or " + name + "_temperature.",
                   .optional = true});
   keys.push_back({.key = k + "_position",
                   .type = ValueType::RealList,
                   .unit = "m",
                   .range = Range::closed(0, 1e3),
-                  .doc = "Table of " + name + "_value against axial position (strictly "
+                  .doc = "Table of " + name +
+                         "_value against axial position (strictly "
                          "increasing; linear between, constant outside).",
                   .optional = true});
   keys.push_back({.key = k + "_temperature",
                   .type = ValueType::RealList,
                   .unit = "K",
                   .range = Range::closed(0, 1e4),
-                  .doc = "Table of " + name + "_value against temperature (strictly increasing); "
+                  .doc = "Table of " + name +
+                         "_value against temperature (strictly increasing); "
                          "needs temperature_profile.",
                   .optional = true});
-  keys.push_back({.key = k + "_value",
-                  .type = ValueType::RealList,
-                  .unit = "",
-                  .range = Range::closed(0, 10),
-                  .doc = "Table: " + symbol + " at each " + name + "_position or " + name +
-                         "_temperature.",
-                  .optional = true});
+  keys.push_back(
+      {.key = k + "_value",
+       .type = ValueType::RealList,
+       .unit = "",
+       .range = Range::closed(0, 10),
+       .doc = "Table: " + symbol + " at each " + name + "_position or " + name + "_temperature.",
+       .optional = true});
 }
 
 SectionSpec plug_friction_section() {

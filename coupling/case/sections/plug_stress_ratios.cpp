@@ -19,8 +19,9 @@ SectionSpec plug_stress_ratios_section() {
   return {
       .name = "plug_stress_ratios",
       .optional = true,
-      .doc = "Tadmor–Klein normal-stress ratios (normal stress / down-channel pressure); only with "
-             "plug.model = \"tadmor_klein\".",
+      .doc =
+          "Tadmor–Klein normal-stress ratios (normal stress / down-channel pressure); only with "
+          "plug.model = \"tadmor_klein\".",
       .keys =
           {
               {"plug_stress_ratios.barrel", ValueType::Real, "", 1.0, Range::open_closed(0, 10),
