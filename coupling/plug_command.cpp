@@ -99,7 +99,8 @@ InputError case_error(const Case& c, const std::string& message) {
     for (std::size_t at = message.find(token); at != std::string::npos;
          at = message.find(token, at + 1)) {
       const std::size_t end = at + token.size();
-      if ((at > 0 && word_char(message[at - 1])) || (end < message.size() && word_char(message[end])))
+      if ((at > 0 && word_char(message[at - 1])) ||
+          (end < message.size() && word_char(message[end])))
         continue;
       const std::string rest = message.substr(end, 3);
       if (at != 0 && rest != " = " && rest != " f_" && rest.substr(0, 1) != ":") continue;
@@ -108,14 +109,15 @@ InputError case_error(const Case& c, const std::string& message) {
     }
   };
   for (const auto& [name, case_key] : plug_input_keys) consider(name, case_key);
-  for (const char* k : {"plug_geometry.channel_depth", "plug_friction.barrel",
-                        "plug_friction.screw", "plug_friction.temperature_profile",
-                        "plug_bulk_density.density"})
+  for (const char* k :
+       {"plug_geometry.channel_depth", "plug_friction.barrel", "plug_friction.screw",
+        "plug_friction.temperature_profile", "plug_bulk_density.density"})
     consider(k, k);
   if (key.empty()) return InputError({fmt::format("{}: {}", c.file().string(), message)});
   if (!c.has(key) && c.has(key + "_value")) key += "_value";
   const std::string w = c.where(key);
-  if (w == "--set") return InputError({fmt::format("{}: --set {}: {}", c.file().string(), key, message)});
+  if (w == "--set")
+    return InputError({fmt::format("{}: --set {}: {}", c.file().string(), key, message)});
   if (w == "default")
     return InputError({fmt::format("{}: {} (default): {}", c.file().string(), key, message)});
   return InputError({fmt::format("{}: {}: {}", w, key, message)});
@@ -168,7 +170,7 @@ PlugCase build_plug_case(const Case& c) {
 
   if (c.declared("plug_solver")) {
     in.ode.method = c.text("plug_solver.method") == "bdf" ? fz::plug::CvodeOptions::Method::bdf
-                                                         : fz::plug::CvodeOptions::Method::adams;
+                                                          : fz::plug::CvodeOptions::Method::adams;
     in.ode.rel_tol = c.real("plug_solver.rel_tol");
     in.ode.abs_tol = c.real("plug_solver.abs_tol");
     in.ode.max_steps = static_cast<long>(c.integer("plug_solver.max_steps"));
@@ -222,14 +224,16 @@ void h5_string_attribute(hid_t obj, const char* name, const std::string& value) 
   H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
   H5Handle attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
                 "H5Acreate2");
-  if (H5Awrite(attr.get(), type.get(), value.c_str()) < 0) throw std::runtime_error("HDF5: H5Awrite failed");
+  if (H5Awrite(attr.get(), type.get(), value.c_str()) < 0)
+    throw std::runtime_error("HDF5: H5Awrite failed");
 }
 
 void h5_double_attribute(hid_t obj, const char* name, double value) {
   H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
   H5Handle attr(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
                 H5Aclose, "H5Acreate2");
-  if (H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) throw std::runtime_error("HDF5: H5Awrite failed");
+  if (H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0)
+    throw std::runtime_error("HDF5: H5Awrite failed");
 }
 
 struct Column {
@@ -241,18 +245,24 @@ struct Column {
 
 const std::vector<Column>& columns() {
   static const std::vector<Column> c = {
-      {"position", "m", "axial position from the plug inlet", [](const auto& p) { return p.position; }},
-      {"pressure", "Pa", "plug pressure (down-channel stress)", [](const auto& p) { return p.pressure; }},
+      {"position", "m", "axial position from the plug inlet",
+       [](const auto& p) { return p.position; }},
+      {"pressure", "Pa", "plug pressure (down-channel stress)",
+       [](const auto& p) { return p.pressure; }},
       {"conveying_angle", "deg", "solids conveying angle theta",
        [](const auto& p) { return p.conveying_angle * 180.0 / std::numbers::pi; }},
-      {"axial_velocity", "m/s", "plug axial velocity", [](const auto& p) { return p.axial_velocity; }},
+      {"axial_velocity", "m/s", "plug axial velocity",
+       [](const auto& p) { return p.axial_velocity; }},
       {"downchannel_velocity", "m/s", "plug down-channel velocity at the barrel",
        [](const auto& p) { return p.downchannel_velocity; }},
       {"bulk_density", "kg/m^3", "plug bulk density", [](const auto& p) { return p.bulk_density; }},
       {"channel_depth", "m", "channel depth H", [](const auto& p) { return p.depth; }},
-      {"barrel_friction", "1", "plug-barrel friction f_b", [](const auto& p) { return p.barrel_friction; }},
-      {"screw_friction", "1", "plug-screw friction f_s", [](const auto& p) { return p.screw_friction; }},
-      {"log_pressure_gradient", "1/m", "d ln P / d l", [](const auto& p) { return p.log_pressure_gradient; }},
+      {"barrel_friction", "1", "plug-barrel friction f_b",
+       [](const auto& p) { return p.barrel_friction; }},
+      {"screw_friction", "1", "plug-screw friction f_s",
+       [](const auto& p) { return p.screw_friction; }},
+      {"log_pressure_gradient", "1/m", "d ln P / d l",
+       [](const auto& p) { return p.log_pressure_gradient; }},
       {"screw_torque", "N m", "torque of the plug on the screw over [0, l]",
        [](const auto& p) { return p.screw_torque; }},
   };
@@ -260,17 +270,20 @@ const std::vector<Column>& columns() {
 }
 
 void write_hdf5(const std::filesystem::path& file, const fz::plug::PlugSolution& s) {
-  H5Handle f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "H5Fcreate");
+  H5Handle f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+             "H5Fcreate");
   h5_string_attribute(f.get(), "feedzone_version", fz::version);
   h5_string_attribute(f.get(), "model", fz::plug::to_string(s.model));
   h5_double_attribute(f.get(), "mass_flow_kg_per_s", s.mass_flow);
-  H5Handle grp(H5Gcreate2(f.get(), "profile", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "H5Gcreate2");
+  H5Handle grp(H5Gcreate2(f.get(), "profile", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+               "H5Gcreate2");
   const hsize_t n = s.profile.size();
   std::vector<double> buf(n);
   for (const Column& c : columns()) {
     for (hsize_t i = 0; i < n; ++i) buf[i] = c.get(s.profile[i]);
     H5Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
-    H5Handle ds(H5Dcreate2(grp.get(), c.name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    H5Handle ds(H5Dcreate2(grp.get(), c.name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                           H5P_DEFAULT),
                 H5Dclose, "H5Dcreate2");
     if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) {
       throw std::runtime_error("HDF5: H5Dwrite failed");
@@ -301,7 +314,8 @@ void write_csv(const std::filesystem::path& file, const fz::plug::PlugSolution& 
 }
 
 std::filesystem::path find_plot_script() {
-  if (const char* env = std::getenv("FEEDZONE_SCRIPT_DIR")) return std::filesystem::path(env) / "plot_plug.py";
+  if (const char* env = std::getenv("FEEDZONE_SCRIPT_DIR"))
+    return std::filesystem::path(env) / "plot_plug.py";
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   std::vector<std::filesystem::path> candidates;
@@ -320,11 +334,12 @@ std::filesystem::path find_plot_script() {
 void plot(const std::filesystem::path& h5, const std::filesystem::path& png) {
   const std::filesystem::path script = find_plot_script();
   if (script.empty()) {
-    std::cerr << "warning: scripts/plot_plug.py not found (set FEEDZONE_SCRIPT_DIR); no plot written\n";
+    std::cerr
+        << "warning: scripts/plot_plug.py not found (set FEEDZONE_SCRIPT_DIR); no plot written\n";
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + h5.string() + "' '" + png.string() +
-                          "' > /dev/null 2>&1";
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + h5.string() + "' '" +
+                          png.string() + "' > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     std::cerr << "warning: plotting failed (" << cmd << " returned " << rc
@@ -334,9 +349,12 @@ void plot(const std::filesystem::path& h5, const std::filesystem::path& png) {
 
 std::string mode_name(PlugCase::Mode m) {
   switch (m) {
-    case PlugCase::Mode::open_discharge: return "open_discharge";
-    case PlugCase::Mode::mass_flow: return "mass_flow";
-    case PlugCase::Mode::pressure_out: return "pressure_out";
+    case PlugCase::Mode::open_discharge:
+      return "open_discharge";
+    case PlugCase::Mode::mass_flow:
+      return "mass_flow";
+    case PlugCase::Mode::pressure_out:
+      return "pressure_out";
   }
   return "?";
 }
@@ -370,21 +388,26 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
             << case_file.string() << "\n";
   if (s.open_discharge) {
     const fz::plug::OpenDischarge& od = *s.open_discharge;
-    std::printf("  open discharge: theta0 = %.4f deg, G0 = %.4f kg/h, G0/N = %.4f kg/h/rpm (N = %.1f rpm, rho_b(P1) = %.2f kg/m^3)\n",
-              od.conveying_angle * rad2deg, od.mass_flow * 3600.0, od.specific_output, in.screw_speed * 60.0,
-              in.bulk_density.at(in.pressure_in));
-    std::printf("  balance: K = %.5f, M0 = %.5f, B = %.5g m\n", od.coefficients.K, od.coefficients.M0,
-                od.coefficients.B);
+    std::printf(
+        "  open discharge: theta0 = %.4f deg, G0 = %.4f kg/h, G0/N = %.4f kg/h/rpm (N = %.1f rpm, "
+        "rho_b(P1) = %.2f kg/m^3)\n",
+        od.conveying_angle * rad2deg, od.mass_flow * 3600.0, od.specific_output,
+        in.screw_speed * 60.0, in.bulk_density.at(in.pressure_in));
+    std::printf("  balance: K = %.5f, M0 = %.5f, B = %.5g m\n", od.coefficients.K,
+                od.coefficients.M0, od.coefficients.B);
   }
-  std::printf("  solved (%s): G = %.4f kg/h, G/N = %.4f kg/h/rpm, theta_in = %.4f deg, P_in = %.6g Pa, P_out = %.6g Pa, screw torque = %.5g N m\n",
-              mode_name(pc.mode).c_str(), s.mass_flow * 3600.0, s.specific_output, s.conveying_angle_in * rad2deg,
-              s.pressure_in, s.pressure_out, s.screw_torque);
-  std::printf("  %10s %14s %10s %12s %10s\n", "l [m]", "P [Pa]", "theta[deg]", "v_ax [m/s]", "rho_b");
+  std::printf(
+      "  solved (%s): G = %.4f kg/h, G/N = %.4f kg/h/rpm, theta_in = %.4f deg, P_in = %.6g Pa, "
+      "P_out = %.6g Pa, screw torque = %.5g N m\n",
+      mode_name(pc.mode).c_str(), s.mass_flow * 3600.0, s.specific_output,
+      s.conveying_angle_in * rad2deg, s.pressure_in, s.pressure_out, s.screw_torque);
+  std::printf("  %10s %14s %10s %12s %10s\n", "l [m]", "P [Pa]", "theta[deg]", "v_ax [m/s]",
+              "rho_b");
   const std::size_t n = s.profile.size(), stride = n > 11 ? (n - 1) / 10 : 1;
   for (std::size_t i = 0; i < n; i += stride) {
     const auto& p = s.profile[i];
-    std::printf("  %10.4f %14.6g %10.4f %12.5g %10.3f\n", p.position, p.pressure, p.conveying_angle * rad2deg,
-                p.axial_velocity, p.bulk_density);
+    std::printf("  %10.4f %14.6g %10.4f %12.5g %10.3f\n", p.position, p.pressure,
+                p.conveying_angle * rad2deg, p.axial_velocity, p.bulk_density);
   }
   for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
 
@@ -405,18 +428,19 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
     sum.set("pressure_out_Pa", s.pressure_out);
     sum.set("screw_torque_N_m", s.screw_torque);
     sum.set("screw_speed_rpm", in.screw_speed * 60.0);
-    sum.set("flow_area", in.geometry.flow_area == fz::plug::FlowArea::annulus ? "annulus" : "channel");
+    sum.set("flow_area",
+            in.geometry.flow_area == fz::plug::FlowArea::annulus ? "annulus" : "channel");
     sum.set("positive_displacement_mass_flow_kg_per_h", s.positive_displacement_mass_flow * 3600.0);
     if (s.open_discharge) {
-    const fz::plug::OpenDischarge& od = *s.open_discharge;
-    Summary open;
-    open.set("conveying_angle_deg", od.conveying_angle * rad2deg);
-    open.set("mass_flow_kg_per_h", od.mass_flow * 3600.0);
-    open.set("specific_output_kg_per_h_per_rpm", od.specific_output);
-    open.set("K", od.coefficients.K);
-    open.set("M0", od.coefficients.M0);
-    open.set("B_m", od.coefficients.B);
-    sum.set("open_discharge", open);
+      const fz::plug::OpenDischarge& od = *s.open_discharge;
+      Summary open;
+      open.set("conveying_angle_deg", od.conveying_angle * rad2deg);
+      open.set("mass_flow_kg_per_h", od.mass_flow * 3600.0);
+      open.set("specific_output_kg_per_h_per_rpm", od.specific_output);
+      open.set("K", od.coefficients.K);
+      open.set("M0", od.coefficients.M0);
+      open.set("B_m", od.coefficients.B);
+      sum.set("open_discharge", open);
     }
     sum.set("ode_steps", s.ode_steps);
     sum.set("mass_flow_evaluations", s.mass_flow_evaluations);
@@ -431,14 +455,15 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
   } catch (const std::exception& e) {
     out.fail(e);
   }
-  std::cout << "  wrote " << out_dir.string() << "/{summary.json, profile.csv, profile.h5, pressure.png}\n";
+  std::cout << "  wrote " << out_dir.string()
+            << "/{summary.json, profile.csv, profile.h5, pressure.png}\n";
   return 0;
 }
 
 }  // namespace
 
-int run_plug_command(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, bool force,
-                     const std::vector<std::string>& overrides) {
+int run_plug_command(const std::filesystem::path& case_file, const std::filesystem::path& out_dir,
+                     bool force, const std::vector<std::string>& overrides) {
   try {
     return run(case_file, out_dir, force, overrides);
   } catch (const fz::coupling::InputError& e) {
@@ -448,8 +473,8 @@ int run_plug_command(const std::filesystem::path& case_file, const std::filesyst
     std::cerr << "feedzone: error: " << case_file.string() << ": " << e.what() << "\n";
     return 2;
   } catch (const fz::plug::SolverError& e) {
-    std::cerr << "feedzone: error: " << e.what() << " (flag " << e.flag() << ", l = " << e.position()
-              << " m)\n";
+    std::cerr << "feedzone: error: " << e.what() << " (flag " << e.flag()
+              << ", l = " << e.position() << " m)\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "feedzone: error: " << e.what() << "\n";

@@ -16,9 +16,9 @@ struct PlugCase {
   enum class Mode { open_discharge, mass_flow, pressure_out };
   fz::plug::PlugInput input;
   Mode mode = Mode::open_discharge;  // open_discharge: pressure_out = pressure_in
-  double mass_flow = 0.0;     // [kg/s] when mode == mass_flow
-  double pressure_out = 0.0;  // [Pa] when mode == pressure_out
-  std::string case_hash;      // Case::hash() of the resolved case
+  double mass_flow = 0.0;            // [kg/s] when mode == mass_flow
+  double pressure_out = 0.0;         // [Pa] when mode == pressure_out
+  std::string case_hash;             // Case::hash() of the resolved case
 };
 
 // Reads the case with Case::load (the declared schema: [plug], [plug_geometry],
