@@ -24,6 +24,7 @@ struct LinearSpringDashpot {
 
   Params p;
 
+  static constexpr bool uses_mass = true;  // reads ContactState::m_eff
   static constexpr const char* name = "linear";
   Real stiffest() const { return std::max(p.k, p.k_t); }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "dem/contact/contact_state.hpp"
+#include "dem/core/fast_cbrt.hpp"
 
 namespace fz::dem {
 
@@ -27,6 +28,7 @@ struct WaltonBraun {
 
   Params p;
 
+  static constexpr bool uses_mass = false;  // reads ContactState::m_eff
   static constexpr const char* name = "walton_braun";
   Real stiffest() const { return std::max(p.k1, p.k2); }
 
@@ -38,7 +40,8 @@ struct WaltonBraun {
     return std::max(Real(0), std::min(p.k1 * overlap, p.k2 * (overlap - a0)));
   }
 
-  ContactResult evaluate(const ContactState& c, History& h, Real dt) const {
+  [[gnu::always_inline]] inline ContactResult evaluate(const ContactState& c, History& h,
+                                                       Real dt) const {
     const Real fn = normal_force(c.overlap, h.alpha_max);
     const Real limit = c.mu * fn;
 
@@ -89,7 +92,7 @@ struct WaltonBraun {
       frac = std::clamp(frac, Real(0), Real(1));
       if (frac > 0) {
         const Real rest = 1.0 - frac;
-        kt = p.k_o * (p.gamma == Real(1) / 3 ? std::cbrt(rest) : std::pow(rest, p.gamma));
+        kt = p.k_o * (p.gamma == Real(1) / 3 ? fast_cbrt(rest) : std::pow(rest, p.gamma));
       }
     }
     Vec3 t_new = t_old + kt * ds_par + p.k_o * ds_perp;  // seed eq 3

@@ -1,11 +1,11 @@
 // The DEM system's time step, neighbour-list rebuilds with contact-history transfer, and the
 // force loop templated on the contact law.
 //
-// Determinism: the pair force loop runs in parallel over rows (each particle's own pairs) and
-// writes only to that particle and to a per-pair slot; a second pass adds the pair slots to the
-// partner particles in ascending pair order; walls follow, one wall at a time. Every sum is taken
-// in an order that does not depend on the number of threads, so results are bit-identical for
-// any thread count.
+// Determinism: the pair force loop gives each thread a fixed, contiguous block of rows; a thread
+// writes its rows' forces directly and the reactions on their partners into a buffer of its own;
+// the buffers are added in thread order; walls follow, one wall at a time. No sum depends on
+// scheduling, so a run is bit-identical for a given thread count (different thread counts
+// associate the partner sums differently and agree to rounding).
 #include "dem/engine/system.hpp"
 
 #include <algorithm>
@@ -63,9 +63,14 @@ class KernelFor final : public ForceKernel {
   void remap(const std::vector<std::int64_t>& pair_from,
              const std::vector<std::vector<std::int64_t>>& wall_from) override {
     std::vector<History> h(pair_from.size());
+    std::vector<std::uint8_t> t(pair_from.size(), 0);
     for (std::size_t q = 0; q < pair_from.size(); ++q)
-      if (pair_from[q] >= 0) h[q] = pair_hist_[pair_from[q]];
+      if (pair_from[q] >= 0) {
+        h[q] = pair_hist_[pair_from[q]];
+        t[q] = touching_[pair_from[q]];
+      }
     pair_hist_.swap(h);
+    touching_.swap(t);
     wall_hist_.resize(wall_from.size());
     wall_patch_.resize(wall_from.size());
     for (std::size_t w = 0; w < wall_from.size(); ++w) {
@@ -86,9 +91,8 @@ class KernelFor final : public ForceKernel {
                StepStats& stats) override {
     const std::size_t n = p.size();
     const std::size_t np = list.pairs();
-    pf_.resize(np);
-    pc_.resize(np);
     pair_hist_.resize(np);
+    touching_.resize(np, 0);
     const Vec3* x = p.x.data();
     const Vec3* v = p.v.data();
     const Vec3* w = p.w.data();
@@ -99,60 +103,68 @@ class KernelFor final : public ForceKernel {
     const std::uint32_t* rs = list.row_start.data();
     const std::uint32_t* pj = list.partner.data();
     History* hist = pair_hist_.data();
-    Vec3* pf = pf_.data();
-    Vec3* pc = pc_.data();
+    std::uint8_t* touch = touching_.data();
     const Real dt = s.dt;
     const Vec3 g = s.gravity;
     const Real mu = s.mu;
     std::uint64_t contacts = 0;
 
-#pragma omp parallel for schedule(static) reduction(+ : contacts) if (n > kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 fi = mass[i] * g;
-      Vec3 ti = Vec3::Zero();
-      const Vec3 xi = x[i];
-      const Real ri = rad[i];
-      for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
-        const std::uint32_t j = pj[q];
-        const Vec3 d = x[j] - xi;
-        const Real cut = ri + rad[j];
-        const Real d2 = d.squaredNorm();
-        if (d2 >= cut * cut) {
-          hist[q] = History{};  // separated: the contact and its history end
-          pf[q].setZero();
-          pc[q].setZero();
-          continue;
+    // Each thread owns a contiguous block of rows: it writes its rows' own forces directly and
+    // the reactions on partners into its own buffer; the buffers are then added in thread order.
+    const int nt = n > kParallelMin ? omp_get_max_threads() : 1;
+    partner_f_.resize(nt);
+    partner_t_.resize(nt);
+#pragma omp parallel num_threads(nt) reduction(+ : contacts)
+    {
+      const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+      auto& bf = partner_f_[t];
+      auto& bt = partner_t_[t];
+      bf.assign(n, Vec3::Zero());
+      bt.assign(n, Vec3::Zero());
+      const std::size_t b = n * t / nth, e = n * (t + 1) / nth;
+      for (std::size_t i = b; i < e; ++i) {
+        Vec3 fi = mass[i] * g;
+        Vec3 ti = Vec3::Zero();
+        const Vec3 xi = x[i];
+        const Real ri = rad[i];
+        for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
+          const std::uint32_t j = pj[q];
+          const Vec3 d = x[j] - xi;
+          const Real cut = ri + rad[j];
+          const Real d2 = d.squaredNorm();
+          if (d2 >= cut * cut) {
+            if (touch[q]) {  // just separated: the contact and its history end
+              hist[q] = History{};
+              touch[q] = 0;
+            }
+            continue;
+          }
+          touch[q] = 1;
+          const Real dist = std::sqrt(d2);
+          ContactState c;
+          c.n = dist > 0 ? Vec3(d * (1 / dist)) : Vec3::UnitZ();
+          c.overlap = cut - dist;
+          if constexpr (Law::uses_mass) c.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+          c.v_rel = v[j] - v[i] - (ri * w[i] + rad[j] * w[j]).cross(c.n);
+          c.mu = mu;
+          const ContactResult r = law_.evaluate(c, hist[q], dt);
+          const Vec3 arm = c.n.cross(r.tangential);  // torque on i = R_i arm, on j = R_j arm
+          fi += r.force;
+          ti += ri * arm;
+          bf[j] -= r.force;
+          bt[j] += rad[j] * arm;
+          contacts += r.normal > 0;
         }
-        const Real dist = std::sqrt(d2);
-        ContactState c;
-        c.n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
-        c.overlap = cut - dist;
-        c.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
-        c.v_rel = v[j] - v[i] - (ri * w[i] + rad[j] * w[j]).cross(c.n);
-        c.mu = mu;
-        const ContactResult r = law_.evaluate(c, hist[q], dt);
-        const Vec3 arm = c.n.cross(r.tangential);  // torque on i = R_i arm, on j = R_j arm
-        fi += r.force;
-        ti += ri * arm;
-        pf[q] = r.force;
-        pc[q] = arm;
-        contacts += r.normal > 0;
+        f[i] = fi;
+        tq[i] = ti;
       }
-      f[i] = fi;
-      tq[i] = ti;
-    }
-
-    const std::uint32_t* rv = list.rev_start.data();
-    const std::uint32_t* rp = list.rev_pair.data();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (std::size_t j = 0; j < n; ++j) {
-      Vec3 fj = Vec3::Zero(), tj = Vec3::Zero();
-      for (std::uint32_t k = rv[j]; k < rv[j + 1]; ++k) {
-        fj -= pf[rp[k]];
-        tj += pc[rp[k]];
-      }
-      f[j] += fj;
-      tq[j] += rad[j] * tj;
+#pragma omp barrier
+#pragma omp for schedule(static)
+      for (std::size_t j = 0; j < n; ++j)
+        for (int k = 0; k < nth; ++k) {
+          f[j] += partner_f_[k][j];
+          tq[j] += partner_t_[k][j];
+        }
     }
 
     std::uint64_t wall_contacts = 0;
@@ -231,7 +243,8 @@ class KernelFor final : public ForceKernel {
   Law law_;
   ContactLaw variant_;
   std::vector<History> pair_hist_;
-  std::vector<Vec3> pf_, pc_;
+  std::vector<std::uint8_t> touching_;  // pair overlapped at the last evaluation
+  std::vector<std::vector<Vec3>> partner_f_, partner_t_;  // per thread: reactions on partners
   std::vector<std::vector<History>> wall_hist_;
   std::vector<std::vector<int>> wall_patch_;
   std::vector<Vec3> slot_f_, slot_m_;

@@ -69,7 +69,9 @@ TEST_P(Restitution, LinearDashpotForceLimitOnlyRaisesRestitution) {
   const auto [e, v] = GetParam();
   const Real measured = pair_restitution(linear_law(e), v, 1.0 / 50);
   EXPECT_GE(measured, e * 0.999);
-  if (e == 1.0) EXPECT_NEAR(measured, 1.0, 0.01);
+  if (e == 1.0) {
+    EXPECT_NEAR(measured, 1.0, 0.01);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SpeedsOverTwoDecades, Restitution,
