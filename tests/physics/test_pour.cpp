@@ -104,25 +104,47 @@ TEST_P(Pour, SettlesToFrictionalRandomPackingAndComesToRest) {
 
 INSTANTIATE_TEST_SUITE_P(Laws, Pour, ::testing::Values("walton_braun", "linear"));
 
-TEST(Determinism, BitIdenticalOnOneAndTwoThreads) {
+TEST(Determinism, BitIdenticalForAGivenThreadCount) {
+  struct Result {
+    std::vector<std::pair<dem::ParticleId, Vec3>> x;
+    std::uint64_t contacts;
+  };
   auto run = [](int threads) {
     omp_set_num_threads(threads);
     auto sys = box_system(0.29, wb_law(0.5));
-    pour(sys, 5000, 0.25, 7);  // above the parallel thresholds of every loop
-    sys.run(1500);
-    omp_set_num_threads(2);
-    std::vector<std::pair<dem::ParticleId, Vec3>> out;
+    // 5,040 spheres on a slightly compressed cubic lattice with random velocities: every sphere
+    // is in contact from the first step, and there are more than every parallel threshold.
+    dem::Random rng(7);
+    const Real a = 0.999 * 2 * kRadius;
+    for (int k = 0; k < 35; ++k)
+      for (int j = 0; j < 12; ++j)
+        for (int i = 0; i < 12; ++i) {
+          const Vec3 x(-kHalf + kRadius + i * a, -kHalf + kRadius + j * a, kRadius + k * a);
+          const Vec3 v(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
+          sys.add_particle(x, v, kRadius, kDensity);
+        }
+    sys.run(1000);
+    omp_set_num_threads(1);
+    Result r{{}, sys.stats().contacts};
     const auto& p = sys.particles();
-    for (std::size_t k = 0; k < p.size(); ++k) out.push_back({p.id[k], p.x[k]});
-    return out;
+    for (std::size_t k = 0; k < p.size(); ++k) r.x.push_back({p.id[k], p.x[k]});
+    return r;
   };
-  const auto a = run(1), b = run(2), c = run(2);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a[k].first, b[k].first);
-    ASSERT_EQ(a[k].second, b[k].second) << "particle " << a[k].first;
-    ASSERT_EQ(b[k].second, c[k].second);
+  const auto one = run(1), two = run(2), two_again = run(2);
+  ASSERT_GT(two.contacts, 1000u) << "the bed must be in contact for the test to mean anything";
+  ASSERT_EQ(one.x.size(), two.x.size());
+  Real max_diff = 0;
+  for (std::size_t k = 0; k < two.x.size(); ++k) {
+    ASSERT_EQ(two.x[k].first, two_again.x[k].first);
+    ASSERT_EQ(two.x[k].second, two_again.x[k].second) << "particle " << two.x[k].first;
+    ASSERT_EQ(one.x[k].first, two.x[k].first);
+    max_diff = std::max(max_diff, (one.x[k].second - two.x[k].second).norm());
   }
+  // One and two threads associate the partner sums differently: they agree to rounding, which a
+  // dense packing amplifies (chaotically, but still far below a micrometre over these steps).
+  EXPECT_LT(max_diff, 1e-6);
+  std::printf("determinism: %lu contacts, 1 vs 2 threads differ by at most %.3g m\n",
+              static_cast<unsigned long>(two.contacts), max_diff);
 }
 
 }  // namespace
