@@ -4,6 +4,7 @@
 // c = 2 beta sqrt(k m_eff), beta = -ln e / sqrt(pi^2 + ln^2 e) (e.g. Schwager & Pöschel 2007).
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -20,6 +21,10 @@ struct LinearSpringDashpot {
   };
   struct History {
     Vec3 t = Vec3::Zero();  // tangential spring force on i [N]
+
+    static constexpr std::array<const char*, 3> fields{"t_x", "t_y", "t_z"};
+    std::array<Real, 3> save() const { return {t.x(), t.y(), t.z()}; }
+    void load(const Real* a) { t = Vec3(a[0], a[1], a[2]); }
   };
 
   Params p;

@@ -4,6 +4,7 @@
 // transposed in the seed; theory-notes §3.1 has the consistent form used here).
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "dem/contact/contact_state.hpp"
@@ -24,6 +25,18 @@ struct WaltonBraun {
     Real t_star = 0;        // tangential force (along t) at the last slip reversal [N]
     Real fn_old = 0;        // normal force of the last step [N]
     int dir = 0;            // +1 loading, -1 unloading along t, 0 fresh
+
+    // Checkpoint form: named values, exact round trip.
+    static constexpr std::array<const char*, 7> fields{"t_x", "t_y", "t_z", "alpha_max",
+                                                       "t_star", "fn_old", "dir"};
+    std::array<Real, 7> save() const { return {t.x(), t.y(), t.z(), alpha_max, t_star, fn_old, Real(dir)}; }
+    void load(const Real* a) {
+      t = Vec3(a[0], a[1], a[2]);
+      alpha_max = a[3];
+      t_star = a[4];
+      fn_old = a[5];
+      dir = static_cast<int>(a[6]);
+    }
   };
 
   Params p;

@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <omp.h>
 
@@ -45,6 +47,12 @@ class ForceKernel {
   // each wall's candidate slots.
   virtual void remap(const std::vector<std::int64_t>& pair_from,
                      const std::vector<std::vector<std::int64_t>>& wall_from) = 0;
+  virtual void export_contacts(const Particles& p, const VerletList& list,
+                               const std::vector<std::vector<std::uint32_t>>& wall_candidates,
+                               ContactHistories& out) const = 0;
+  virtual void import_contacts(const Particles& p, const VerletList& list,
+                               const std::vector<std::vector<std::uint32_t>>& wall_candidates,
+                               const ContactHistories& in) = 0;
   virtual void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
                        const std::vector<std::vector<std::uint32_t>>& wall_candidates,
                        const SystemSettings& s, StepStats& stats) = 0;
@@ -83,6 +91,71 @@ class KernelFor final : public ForceKernel {
         }
       wall_hist_[w].swap(wh);
       wall_patch_[w].swap(wp);
+    }
+  }
+
+  void export_contacts(const Particles& p, const VerletList& list,
+                       const std::vector<std::vector<std::uint32_t>>& cand,
+                       ContactHistories& out) const override {
+    out.law = Law::name;
+    out.fields.assign(History::fields.begin(), History::fields.end());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (auto q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
+        if (q >= touching_.size() || !touching_[q]) continue;
+        out.pair_a.push_back(p.id[i]);
+        out.pair_b.push_back(p.id[list.partner[q]]);
+        out.pair_touching.push_back(1);
+        const auto a = pair_hist_[q].save();
+        out.pair_values.insert(out.pair_values.end(), a.begin(), a.end());
+      }
+    for (std::size_t k = 0; k < cand.size() && k < wall_patch_.size(); ++k)
+      for (std::size_t s = 0; s < cand[k].size() && s < wall_patch_[k].size(); ++s) {
+        if (wall_patch_[k][s] < 0) continue;
+        out.wall_index.push_back(static_cast<std::uint32_t>(k));
+        out.wall_particle.push_back(p.id[cand[k][s]]);
+        out.wall_patch.push_back(wall_patch_[k][s]);
+        const auto a = wall_hist_[k][s].save();
+        out.wall_values.insert(out.wall_values.end(), a.begin(), a.end());
+      }
+  }
+
+  void import_contacts(const Particles& p, const VerletList& list,
+                       const std::vector<std::vector<std::uint32_t>>& cand,
+                       const ContactHistories& in) override {
+    if (in.law != Law::name)
+      throw std::invalid_argument("restore: contact histories are of law '" + in.law +
+                                  "', the system uses '" + Law::name + "'");
+    const std::size_t nf = History::fields.size();
+    auto key = [](ParticleId a, ParticleId b) { return (a << 32) ^ b; };
+    std::unordered_map<std::uint64_t, std::size_t> saved;
+    for (std::size_t k = 0; k < in.pair_a.size(); ++k) saved[key(in.pair_a[k], in.pair_b[k])] = k;
+    pair_hist_.assign(list.pairs(), History{});
+    touching_.assign(list.pairs(), 0);
+    std::size_t found = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (auto q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
+        const auto it = saved.find(key(p.id[i], p.id[list.partner[q]]));
+        if (it == saved.end()) continue;
+        pair_hist_[q].load(&in.pair_values[it->second * nf]);
+        touching_[q] = in.pair_touching[it->second];
+        ++found;
+      }
+    if (found != in.pair_a.size())
+      throw std::runtime_error("restore: a saved contact is missing from the rebuilt lists");
+    wall_hist_.assign(cand.size(), {});
+    wall_patch_.assign(cand.size(), {});
+    std::unordered_map<std::uint64_t, std::size_t> wsaved;
+    for (std::size_t k = 0; k < in.wall_index.size(); ++k)
+      wsaved[key(in.wall_index[k], in.wall_particle[k])] = k;
+    for (std::size_t k = 0; k < cand.size(); ++k) {
+      wall_hist_[k].assign(cand[k].size(), History{});
+      wall_patch_[k].assign(cand[k].size(), -1);
+      for (std::size_t s = 0; s < cand[k].size(); ++s) {
+        const auto it = wsaved.find(key(k, p.id[cand[k][s]]));
+        if (it == wsaved.end()) continue;
+        wall_hist_[k][s].load(&in.wall_values[it->second * nf]);
+        wall_patch_[k][s] = in.wall_patch[it->second];
+      }
     }
   }
 
@@ -298,7 +371,7 @@ Real System::min_effective_mass() const {
   return m.size() >= 2 ? m[0] * m[1] / (m[0] + m[1]) : m[0];
 }
 
-void System::rebuild() {
+void System::rebuild(bool sort) {
   // Old lists, by stable id (indices may have changed since they were built).
   const std::size_t old_pairs = list_.partner.size();
   std::vector<std::uint32_t> old_rows = std::move(list_.row_start);
@@ -312,7 +385,7 @@ void System::rebuild() {
 
   const Real cell = s_.cell_factor * (2 * p_.max_radius() + s_.skin);
   grid_.build(p_.x, cell);
-  if (s_.sort_on_rebuild) {
+  if (sort && s_.sort_on_rebuild) {
     std::vector<std::size_t> order(grid_.order().begin(), grid_.order().end());
     p_.permute(order);
     grid_.build(p_.x, cell);
@@ -359,13 +432,15 @@ void System::rebuild() {
   kernel_->remap(pair_from, wall_from);
 
   built_ids_ = p_.id;
+  wall_angle_build_.clear();
+  for (const auto& w : walls_) wall_angle_build_.push_back(w.motion.angle);
   lists_valid_ = true;
   ++stats_.rebuilds;
   stats_.pair_candidates = list_.pairs();
 }
 
 void System::compute_forces() {
-  if (!lists_valid_ || list_.stale(p_)) rebuild();
+  if (!lists_valid_ || list_.stale(p_)) rebuild(true);
   kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_);
   forces_valid_ = true;
 }
@@ -391,6 +466,67 @@ void System::step() {
   ++steps_;
   compute_forces();
   kick(0.5 * dt);
+}
+
+SystemState System::save_state() const {
+  if (!lists_valid_) throw std::logic_error("save_state: only after a completed step");
+  SystemState st;
+  st.time = time_;
+  st.steps = steps_;
+  st.next_id = next_id_;
+  st.inserted = ledger_.inserted;
+  st.discharged = ledger_.discharged;
+  st.id = p_.id;
+  st.x = p_.x;
+  st.v = p_.v;
+  st.w = p_.w;
+  st.f = p_.f;
+  st.tq = p_.tq;
+  st.radius = p_.radius;
+  st.mass = p_.mass;
+  for (const auto& w : walls_) st.wall_angle.push_back(w.motion.angle);
+  st.x_build = list_.build_positions();
+  st.wall_angle_build = wall_angle_build_;
+  kernel_->export_contacts(p_, list_, wall_candidates_, st.contacts);
+  return st;
+}
+
+void System::restore_state(const SystemState& st) {
+  const std::size_t n = st.id.size();
+  if (st.wall_angle.size() != walls_.size() || st.wall_angle_build.size() != walls_.size())
+    throw std::invalid_argument("restore: the saved state has a different number of walls");
+  if (st.x.size() != n || st.x_build.size() != n || st.radius.size() != n)
+    throw std::invalid_argument("restore: inconsistent particle arrays");
+  p_ = Particles{};
+  p_.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Real vol = 4.0 / 3.0 * std::numbers::pi * std::pow(st.radius[k], 3);
+    p_.add(st.id[k], st.x_build[k], st.v[k], st.radius[k], st.mass[k] / vol);
+    p_.mass[k] = st.mass[k];  // exact, not recomputed from the density
+    p_.inv_mass[k] = 1.0 / st.mass[k];
+    p_.inv_inertia[k] = 1.0 / (0.4 * st.mass[k] * st.radius[k] * st.radius[k]);
+    p_.w[k] = st.w[k];
+  }
+  // Lists exactly as they were built: from the build-time positions and angles, in the saved
+  // order, without re-sorting.
+  for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k].motion.angle = st.wall_angle_build[k];
+  next_id_ = st.next_id;
+  built_ids_.clear();
+  list_ = VerletList{};
+  wall_candidates_.clear();
+  rebuild(false);
+  kernel_->import_contacts(p_, list_, wall_candidates_, st.contacts);
+  for (std::size_t k = 0; k < n; ++k) {
+    p_.x[k] = st.x[k];
+    p_.f[k] = st.f[k];
+    p_.tq[k] = st.tq[k];
+  }
+  for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k].motion.angle = st.wall_angle[k];
+  time_ = st.time;
+  steps_ = st.steps;
+  ledger_.inserted = st.inserted;
+  ledger_.discharged = st.discharged;
+  forces_valid_ = true;
 }
 
 void System::run(std::uint64_t steps) {

@@ -10,6 +10,7 @@
 
 #include "dem/contact/contact_law.hpp"
 #include "dem/core/particles.hpp"
+#include "dem/engine/system_state.hpp"
 #include "dem/neighbours/cell_grid.hpp"
 #include "dem/neighbours/verlet_list.hpp"
 #include "dem/walls/wall.hpp"
@@ -78,8 +79,12 @@ class System {
   // Forces from the current state without advancing (rebuilds the lists first if stale).
   void compute_forces();
 
+  // The complete state after the last step, and its exact restoration (same law required).
+  SystemState save_state() const;
+  void restore_state(const SystemState& state);
+
  private:
-  void rebuild();
+  void rebuild(bool sort);
   void kick(Real half_dt);
 
   Particles p_;
@@ -92,6 +97,7 @@ class System {
   bool lists_valid_ = false;
   bool forces_valid_ = false;
   std::vector<ParticleId> built_ids_;   // id of each index when the lists were built
+  std::vector<double> wall_angle_build_;  // wall angles when the lists were built
   std::vector<std::int64_t> id_slot_;   // scratch: id -> old row / slot
   Ledger ledger_;
   StepStats stats_;

@@ -23,6 +23,7 @@ class VerletList {
 
   std::size_t pairs() const { return partner.size(); }
   Real skin() const { return skin_; }
+  const std::vector<Vec3>& build_positions() const { return x_build_; }
 
   std::vector<std::uint32_t> row_start;  // size n + 1
   std::vector<std::uint32_t> partner;    // j for each pair
