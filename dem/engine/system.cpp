@@ -180,6 +180,7 @@ class KernelFor final : public ForceKernel {
     const Real dt = s.dt;
     const Vec3 g = s.gravity;
     const Real mu = s.mu;
+    const Real period = s.period;
     std::uint64_t contacts = 0;
 
     // Each thread owns a contiguous block of rows: it writes its rows' own forces directly and
@@ -202,7 +203,8 @@ class KernelFor final : public ForceKernel {
         const Real ri = rad[i];
         for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
           const std::uint32_t j = pj[q];
-          const Vec3 d = x[j] - xi;
+          Vec3 d = x[j] - xi;
+          if (period > 0) d.x() -= period * std::nearbyint(d.x() / period);  // minimum image
           const Real cut = ri + rad[j];
           const Real d2 = d.squaredNorm();
           if (d2 >= cut * cut) {
@@ -358,9 +360,44 @@ void System::discharge(std::size_t k) {
 }
 
 std::size_t System::add_wall(Wall w) {
+  if (w.motion.moving()) {
+    const Real sweep = sweep_radius(w.shape);
+    if (!std::isfinite(sweep))
+      throw std::invalid_argument("wall '" + w.name + "' cannot rotate (unbounded sweep)");
+    const Vec3 axis = w.motion.axis.normalized();
+    auto coaxial = [&](const Vec3& point, const Vec3& a) {
+      const Vec3 d = point - w.motion.origin;
+      return std::abs(std::abs(a.normalized().dot(axis)) - 1) < 1e-12 &&
+             (d - axis * axis.dot(d)).norm() < 1e-12;
+    };
+    bool ok = true;
+    if (auto* c = std::get_if<CylinderInside>(&w.shape)) ok = coaxial(c->point, c->axis);
+    if (auto* c = std::get_if<CylinderOutside>(&w.shape)) ok = coaxial(c->point, c->axis);
+    const bool x_axis_shape = std::holds_alternative<HelicalFlight>(w.shape) ||
+                              std::holds_alternative<ScrewRoot>(w.shape) ||
+                              std::holds_alternative<Barrel>(w.shape);
+    if (x_axis_shape) ok = coaxial(Vec3::Zero(), Vec3::UnitX());
+    if (!ok)
+      throw std::invalid_argument("wall '" + w.name + "' must rotate about its own axis");
+  }
   walls_.push_back(std::move(w));
   lists_valid_ = false;
   return walls_.size() - 1;
+}
+
+void System::add_sink(const Plane& plane) {
+  sinks_.push_back(plane);
+  lists_valid_ = false;
+}
+
+Real System::wall_motion_since_build() const {
+  Real m = 0;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const auto& w = walls_[k];
+    if (!w.motion.moving() || k >= wall_angle_build_.size()) continue;
+    m = std::max(m, std::abs(w.motion.angle - wall_angle_build_[k]) * sweep_radius(w.shape));
+  }
+  return m;
 }
 
 Real System::min_effective_mass() const {
@@ -383,14 +420,37 @@ void System::rebuild(bool sort) {
   id_slot_.assign(next_id_, -1);
   for (std::size_t r = 0; r + 1 < old_rows.size(); ++r) id_slot_[built_ids_[r]] = static_cast<std::int64_t>(r);
 
+  // Sinks: particles past a sink plane leave the domain.
+  for (const auto& sink : sinks_)
+    for (std::size_t k = p_.size(); k-- > 0;)
+      if (sink.closest(p_.x[k]).gap < 0) {
+        p_.remove(k);
+        ++ledger_.discharged;
+      }
+  // Periodic: wrap into [x0, x0 + L) and count the crossings.
+  if (s_.period > 0)
+    for (auto& x : p_.x) {
+      const Real wraps = std::floor((x.x() - s_.period_x0) / s_.period);
+      if (wraps != 0) {
+        x.x() -= wraps * s_.period;
+        ledger_.period_crossings += static_cast<std::int64_t>(wraps);
+      }
+    }
+
   const Real cell = s_.cell_factor * (2 * p_.max_radius() + s_.skin);
-  grid_.build(p_.x, cell);
+  auto build_grid = [&] {
+    if (s_.period > 0)
+      grid_.build_periodic_x(p_.x, cell, s_.period_x0, s_.period);
+    else
+      grid_.build(p_.x, cell);
+  };
+  build_grid();
   if (sort && s_.sort_on_rebuild) {
     std::vector<std::size_t> order(grid_.order().begin(), grid_.order().end());
     p_.permute(order);
-    grid_.build(p_.x, cell);
+    build_grid();
   }
-  list_.build(p_, grid_, s_.skin);
+  list_.build(p_, grid_, s_.skin, s_.period);
   const std::size_t n = p_.size();
 
   // Pair histories follow the pair (owner id, partner id).
@@ -440,7 +500,7 @@ void System::rebuild(bool sort) {
 }
 
 void System::compute_forces() {
-  if (!lists_valid_ || list_.stale(p_)) rebuild(true);
+  if (!lists_valid_ || list_.stale(p_, wall_motion_since_build())) rebuild(true);
   kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_);
   forces_valid_ = true;
 }
@@ -476,6 +536,7 @@ SystemState System::save_state() const {
   st.next_id = next_id_;
   st.inserted = ledger_.inserted;
   st.discharged = ledger_.discharged;
+  st.period_crossings = ledger_.period_crossings;
   st.id = p_.id;
   st.x = p_.x;
   st.v = p_.v;
@@ -526,6 +587,7 @@ void System::restore_state(const SystemState& st) {
   steps_ = st.steps;
   ledger_.inserted = st.inserted;
   ledger_.discharged = st.discharged;
+  ledger_.period_crossings = st.period_crossings;
   forces_valid_ = true;
 }
 

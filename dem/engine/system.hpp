@@ -24,12 +24,17 @@ struct SystemSettings {
   Real skin = 0.9e-3;                 // Verlet skin [m]
   Real cell_factor = 1.0;             // cell edge / (2 max R + skin), >= 1
   bool sort_on_rebuild = true;        // reorder particles by cell at each rebuild (locality)
+  // Periodic along x over [period_x0, period_x0 + period) when period > 0.
+  Real period_x0 = 0;
+  Real period = 0;
 };
 
 // Every particle that ever entered is in exactly one entry: inserted = in_domain + discharged.
 struct Ledger {
   std::uint64_t inserted = 0;
   std::uint64_t discharged = 0;
+  // Periodic domains: net number of times particles crossed the period end going +x.
+  std::int64_t period_crossings = 0;
 };
 
 struct StepStats {
@@ -52,7 +57,12 @@ class System {
   ParticleId add_particle(const Vec3& x, const Vec3& v, Real radius, Real density);
   // Removes the particle at index k. Counts as discharged.
   void discharge(std::size_t k);
+  // Adds a wall. A rotating wall must be symmetric about its rotation axis or have a finite
+  // sweep radius (sweep_radius), and cylinders must be coaxial with their rotation.
   std::size_t add_wall(Wall w);
+  // Particles whose centre goes past this plane (signed distance < 0; the normal points into the
+  // domain) are removed and counted as discharged, at the next neighbour-list rebuild.
+  void add_sink(const Plane& plane);
 
   void step();
   void run(std::uint64_t steps);
@@ -85,6 +95,7 @@ class System {
 
  private:
   void rebuild(bool sort);
+  Real wall_motion_since_build() const;  // largest surface displacement of a turning wall [m]
   void kick(Real half_dt);
 
   Particles p_;
@@ -94,6 +105,7 @@ class System {
   CellGrid grid_;
   VerletList list_;
   std::vector<std::vector<std::uint32_t>> wall_candidates_;  // per wall: particle indices
+  std::vector<Plane> sinks_;
   bool lists_valid_ = false;
   bool forces_valid_ = false;
   std::vector<ParticleId> built_ids_;   // id of each index when the lists were built

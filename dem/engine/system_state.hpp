@@ -30,6 +30,7 @@ struct SystemState {
   std::uint64_t steps = 0;
   ParticleId next_id = 0;
   std::uint64_t inserted = 0, discharged = 0;
+  std::int64_t period_crossings = 0;
   std::vector<ParticleId> id;
   std::vector<Vec3> x, v, w, f, tq;
   std::vector<double> radius, mass;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fz::dem {
 
@@ -28,6 +29,24 @@ void CellGrid::build(const std::vector<Vec3>& x, Real min_cell) {
     h_ *= 1.5;
   }
   lo_ = lo;
+  hx_ = h_;
+  periodic_ = false;
+  fill(x);
+}
+
+void CellGrid::build_periodic_x(const std::vector<Vec3>& x, Real min_cell, Real x0, Real length) {
+  build(x, min_cell);  // y, z extent and cell size as usual
+  n_[0] = static_cast<int>(std::floor(length / h_));
+  if (n_[0] < 3)
+    throw std::invalid_argument("periodic length must hold at least 3 neighbour cells");
+  hx_ = length / n_[0];
+  lo_.x() = x0;
+  periodic_ = true;
+  fill(x);
+}
+
+void CellGrid::fill(const std::vector<Vec3>& x) {
+  const std::size_t n = x.size();
   const std::size_t nc = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
   start_.assign(nc + 1, 0);
   cell_.resize(n);
@@ -43,7 +62,8 @@ void CellGrid::build(const std::vector<Vec3>& x, Real min_cell) {
 
 std::size_t CellGrid::cell_of(const Vec3& p) const {
   int c[3];
-  for (int d = 0; d < 3; ++d)
+  c[0] = std::clamp(static_cast<int>(std::floor((p[0] - lo_[0]) / hx_)), 0, n_[0] - 1);
+  for (int d = 1; d < 3; ++d)
     c[d] = std::clamp(static_cast<int>((p[d] - lo_[d]) / h_), 0, n_[d] - 1);
   return index(c[0], c[1], c[2]);
 }

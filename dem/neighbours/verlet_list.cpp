@@ -2,12 +2,13 @@
 #include "dem/neighbours/verlet_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <omp.h>
 
 namespace fz::dem {
 
-void VerletList::build(const Particles& p, const CellGrid& grid, Real skin) {
+void VerletList::build(const Particles& p, const CellGrid& grid, Real skin, Real period) {
   const std::size_t n = p.size();
   skin_ = skin;
   x_build_ = p.x;
@@ -36,14 +37,16 @@ void VerletList::build(const Particles& p, const CellGrid& grid, Real skin) {
           const int j = cj + dj;
           if (j < 0 || j >= grid.ny()) continue;
           for (int di = -1; di <= 1; ++di) {
-            const int ii = ci + di;
-            if (ii < 0 || ii >= grid.nx()) continue;
+            const int ii = grid.wrap_x(ci + di);
+            if (ii < 0) continue;
             const std::size_t c = grid.index(ii, j, k);
             for (std::uint32_t s = grid.start(c); s < grid.start(c + 1); ++s) {
               const std::uint32_t q = grid.order()[s];
               if (p.id[q] <= p.id[i]) continue;
               const Real cut = p.radius[i] + p.radius[q] + skin;
-              if ((p.x[q] - p.x[i]).squaredNorm() < cut * cut) row.push_back(q);
+              Vec3 d = p.x[q] - p.x[i];
+              if (period > 0) d.x() -= period * std::nearbyint(d.x() / period);
+              if (d.squaredNorm() < cut * cut) row.push_back(q);
             }
           }
         }

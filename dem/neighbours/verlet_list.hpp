@@ -14,8 +14,8 @@ namespace fz::dem {
 class VerletList {
  public:
   // Builds from the current positions; `grid` must have been built on p.x with a cell size of at
-  // least 2 max(R) + skin.
-  void build(const Particles& p, const CellGrid& grid, Real skin);
+  // least 2 max(R) + skin. period > 0: periodic along x with that length (minimum image).
+  void build(const Particles& p, const CellGrid& grid, Real skin, Real period = 0);
 
   // True when some particle has moved more than skin/2 since the last build (or the number of
   // particles changed).

@@ -7,12 +7,36 @@
 
 #include <Eigen/Geometry>
 
+#include <limits>
+
+#include "dem/walls/barrel.hpp"
 #include "dem/walls/cylinder.hpp"
+#include "dem/walls/helical_flight.hpp"
+#include "dem/walls/hopper_throat.hpp"
 #include "dem/walls/plane.hpp"
+#include "dem/walls/screw_root.hpp"
 
 namespace fz::dem {
 
-using WallShape = std::variant<Plane, CylinderInside, CylinderOutside>;
+using WallShape = std::variant<Plane, CylinderInside, CylinderOutside, HelicalFlight, ScrewRoot,
+                               Barrel, HopperThroat>;
+
+// How far a point of the surface moves per radian of rotation about the wall's own x axis (the
+// screw axis): 0 for shapes symmetric about it, the largest radius for the flight, and infinity
+// for shapes that must not rotate. Used to keep the neighbour lists valid as walls turn.
+inline Real sweep_radius(const WallShape& shape) {
+  constexpr Real inf = std::numeric_limits<Real>::infinity();
+  struct {
+    Real operator()(const Plane&) const { return inf; }
+    Real operator()(const CylinderInside&) const { return 0; }   // must be coaxial (checked)
+    Real operator()(const CylinderOutside&) const { return 0; }  // must be coaxial (checked)
+    Real operator()(const HelicalFlight& f) const { return f.params().barrel_radius; }
+    Real operator()(const ScrewRoot&) const { return 0; }
+    Real operator()(const Barrel& b) const { return b.params().radius; }
+    Real operator()(const HopperThroat&) const { return inf; }
+  } visitor;
+  return std::visit(visitor, shape);
+}
 
 // Rigid rotation of a wall's frame about the axis through `origin` along unit `axis`.
 struct WallMotion {

@@ -95,3 +95,32 @@ TEST(VerletList, SmallMovesKeepEveryContactLargeMovesTriggerRebuild) {
 
 }  // namespace
 }  // namespace fz::dem
+
+namespace fz::dem {
+namespace {
+TEST(VerletList, PeriodicAlongXEqualsMinimumImageBruteForce) {
+  const Real length = 0.02, skin = 0.5e-3;
+  auto p = random_cloud(800, length, 0.8e-3, 1.4e-3, 11);
+  PairSet brute;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      Vec3 d = p.x[j] - p.x[i];
+      d.x() -= length * std::nearbyint(d.x() / length);
+      const Real c = p.radius[i] + p.radius[j] + skin;
+      if (d.squaredNorm() < c * c) brute.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  CellGrid g;
+  g.build_periodic_x(p.x, 2 * p.max_radius() + skin, 0.0, length);
+  VerletList l;
+  l.build(p, g, skin, length);
+  const auto got = listed(p, l);
+  EXPECT_EQ(got, brute);
+  // Some pairs really are across the boundary.
+  std::size_t across = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto q = l.row_start[i]; q < l.row_start[i + 1]; ++q)
+      across += std::abs(p.x[l.partner[q]].x() - p.x[i].x()) > 0.5 * length;
+  EXPECT_GT(across, 10u);
+}
+}  // namespace
+}  // namespace fz::dem
