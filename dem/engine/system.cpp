@@ -183,29 +183,44 @@ class KernelFor final : public ForceKernel {
     const Real period = s.period;
     std::uint64_t contacts = 0;
 
-    // Each thread owns a contiguous block of rows: it writes its rows' own forces directly and
-    // the reactions on partners into its own buffer; the buffers are then added in thread order.
+    // Position and radius packed in one 32-byte record: the partner lookup touches one cache
+    // line instead of two arrays.
+    xr_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) xr_[i] = {x[i].x(), x[i].y(), x[i].z(), rad[i]};
+    const PosRadius* xr = xr_.data();
+
+    // Each thread owns a contiguous block of rows: it adds its rows' own forces directly and the
+    // reactions on partners into a buffer of its own (on one thread: into the forces directly);
+    // the buffers are then added in thread order.
     const int nt = n > kParallelMin ? omp_get_max_threads() : 1;
     partner_f_.resize(nt);
     partner_t_.resize(nt);
 #pragma omp parallel num_threads(nt) reduction(+ : contacts)
     {
       const int t = omp_get_thread_num(), nth = omp_get_num_threads();
-      auto& bf = partner_f_[t];
-      auto& bt = partner_t_[t];
-      bf.assign(n, Vec3::Zero());
-      bt.assign(n, Vec3::Zero());
+      Vec3* bf = f;
+      Vec3* bt = tq;
+      if (nth > 1) {
+        partner_f_[t].assign(n, Vec3::Zero());
+        partner_t_[t].assign(n, Vec3::Zero());
+        bf = partner_f_[t].data();
+        bt = partner_t_[t].data();
+      }
       const std::size_t b = n * t / nth, e = n * (t + 1) / nth;
+      if (nth == 1)
+        for (std::size_t i = 0; i < n; ++i) f[i].setZero(), tq[i].setZero();
       for (std::size_t i = b; i < e; ++i) {
         Vec3 fi = mass[i] * g;
         Vec3 ti = Vec3::Zero();
-        const Vec3 xi = x[i];
-        const Real ri = rad[i];
+        const PosRadius pi = xr[i];
+        const Real ri = pi.r;
         for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
           const std::uint32_t j = pj[q];
-          Vec3 d = x[j] - xi;
+          const PosRadius pjr = xr[j];
+          Vec3 d(pjr.x - pi.x, pjr.y - pi.y, pjr.z - pi.z);
           if (period > 0) d.x() -= period * std::nearbyint(d.x() / period);  // minimum image
-          const Real cut = ri + rad[j];
+          const Real cut = ri + pjr.r;
           const Real d2 = d.squaredNorm();
           if (d2 >= cut * cut) {
             if (touch[q]) {  // just separated: the contact and its history end
@@ -220,26 +235,33 @@ class KernelFor final : public ForceKernel {
           c.n = dist > 0 ? Vec3(d * (1 / dist)) : Vec3::UnitZ();
           c.overlap = cut - dist;
           if constexpr (Law::uses_mass) c.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
-          c.v_rel = v[j] - v[i] - (ri * w[i] + rad[j] * w[j]).cross(c.n);
+          c.v_rel = v[j] - v[i] - (ri * w[i] + pjr.r * w[j]).cross(c.n);
           c.mu = mu;
           const ContactResult r = law_.evaluate(c, hist[q], dt);
           const Vec3 arm = c.n.cross(r.tangential);  // torque on i = R_i arm, on j = R_j arm
           fi += r.force;
           ti += ri * arm;
           bf[j] -= r.force;
-          bt[j] += rad[j] * arm;
+          bt[j] += pjr.r * arm;
           contacts += r.normal > 0;
         }
-        f[i] = fi;
-        tq[i] = ti;
+        if (nth == 1) {
+          f[i] += fi;
+          tq[i] += ti;
+        } else {
+          f[i] = fi;
+          tq[i] = ti;
+        }
       }
+      if (nth > 1) {
 #pragma omp barrier
 #pragma omp for schedule(static)
-      for (std::size_t j = 0; j < n; ++j)
-        for (int k = 0; k < nth; ++k) {
-          f[j] += partner_f_[k][j];
-          tq[j] += partner_t_[k][j];
-        }
+        for (std::size_t j = 0; j < n; ++j)
+          for (int k = 0; k < nth; ++k) {
+            f[j] += partner_f_[k][j];
+            tq[j] += partner_t_[k][j];
+          }
+      }
     }
 
     std::uint64_t wall_contacts = 0;
@@ -320,6 +342,10 @@ class KernelFor final : public ForceKernel {
   std::vector<History> pair_hist_;
   std::vector<std::uint8_t> touching_;  // pair overlapped at the last evaluation
   std::vector<std::vector<Vec3>> partner_f_, partner_t_;  // per thread: reactions on partners
+  struct alignas(32) PosRadius {
+    Real x, y, z, r;
+  };
+  std::vector<PosRadius> xr_;
   std::vector<std::vector<History>> wall_hist_;
   std::vector<std::vector<int>> wall_patch_;
   std::vector<Vec3> slot_f_, slot_m_;
