@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "coupling/extruder_scene.hpp"
 #include "dem/engine/insertion.hpp"
 
 namespace fz::coupling {
@@ -56,10 +57,13 @@ double min_pair_mass(const Case& c) {
 
 DemScene build_dem_scene(const Case& c) {
   // [run], [particles], [insert] and [contact] are optional in the schema (a plug-only case has
-  // none of them) but a DEM scene needs every one.
+  // none of them) but a DEM scene needs every one ([insert] is the extruder's feed or channel
+  // fill when [screw] is declared).
+  const bool extruder = c.declared("screw");
+  if (!extruder) refuse_extruder_parts_without_screw(c);
   std::string missing;
   for (const char* section : {"run", "particles", "insert", "contact"})
-    if (!c.declared(section))
+    if (!(extruder && std::string_view(section) == "insert") && !c.declared(section))
       missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
   if (!missing.empty())
     throw InputError({fmt::format(
@@ -90,9 +94,14 @@ DemScene build_dem_scene(const Case& c) {
   s.mu = c.real("contact.friction");
   s.skin = c.real("neighbours.skin") * d_max;
   s.cell_factor = c.real("neighbours.cell_size_factor");
-  DemScene scene{dem::System(law, s), ts, c.text("contact.law")};
+  if (c.declared("periodic")) s.period = c.real("periodic.length");  // over [0, length)
+  DemScene scene{dem::System(law, s), ts, c.text("contact.law"), nullptr};
 
   for (std::size_t k = 0; k < c.count("walls"); ++k) scene.system.add_wall(make_wall(c, k));
+  if (extruder) {
+    build_extruder(c, scene);
+    return scene;
+  }
 
   dem::InsertRequest req;
   req.region = make_region(c);
@@ -121,5 +130,14 @@ DemScene build_dem_scene(const Case& c) {
         c.where("particles.count"), req.count, placed.inserted, req.max_attempts, fraction)});
   return scene;
 }
+
+void advance(DemScene& scene, std::uint64_t n) {
+  if (scene.extruder)
+    scene.extruder->advance(scene.system, n);
+  else
+    scene.system.run(n);
+}
+
+bool finished(const DemScene& scene) { return scene.extruder && scene.extruder->finished(); }
 
 }  // namespace fz::coupling

@@ -3,6 +3,8 @@
 // step above the stable limit, an insertion region too small for the particles) is an
 // InputError naming the key, found before anything is written.
 #pragma once
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include "coupling/case/case.hpp"
@@ -17,12 +19,22 @@ struct TimeStepInfo {
   bool automatic = false;
 };
 
+struct ExtruderScene;  // coupling/extruder_scene.hpp
+
 struct DemScene {
   dem::System system;
   TimeStepInfo time_step;
   std::string law;
+  std::shared_ptr<ExtruderScene> extruder{};  // a case with [screw]: its walls, feed, speed
 };
 
+// With [screw] the extruder scene (coupling/extruder_scene.hpp) instead of [insert].
 DemScene build_dem_scene(const Case& c);
+
+// n steps: through the extruder's driver when there is one (screw speed, feed, guard, pre-fill;
+// fewer steps when a pre-fill settles), else System::run.
+void advance(DemScene& scene, std::uint64_t n);
+// A pre-fill that has settled: the run ends here.
+bool finished(const DemScene& scene);
 
 }  // namespace fz::coupling

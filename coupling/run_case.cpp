@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include "coupling/dem_scene.hpp"
+#include "coupling/extruder_scene.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/output/summary.hpp"
 #include "coupling/version.hpp"
@@ -35,6 +36,7 @@ Summary ledger(const dem::System& sys) {
   l.set("inserted", sys.ledger().inserted);
   l.set("in_domain", sys.particles().size());
   l.set("discharged", sys.ledger().discharged);
+  if (sys.settings().period > 0) l.set("period_crossings", sys.ledger().period_crossings);
   return l;
 }
 
@@ -63,13 +65,15 @@ int run_case(const Case& c, const RunOptions& opt) {
     double ke_max = 0;
     while (sys.steps() < steps) {
       const std::uint64_t n = std::min(steps_per_line, steps - sys.steps());
-      sys.run(n);
+      advance(scene, n);  // extruder: speed, feed, guard
       check_finite(sys);
+      if (finished(scene)) break;  // a settled pre-fill ends the run
       const double ke = sys.particles().kinetic_energy();
       ke_max = std::max(ke_max, ke);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fmt::print("  t = {:8.4f} s  step {:>9}  KE {:10.4e} J  contacts {:>7}  {:6.1f} s wall\n",
-                 sys.time(), sys.steps(), ke, sys.stats().contacts, wall);
+      fmt::print("  t = {:8.4f} s  step {:>9}  KE {:10.4e} J  contacts {:>7}  {:6.1f} s wall{}\n",
+                 sys.time(), sys.steps(), ke, sys.stats().contacts, wall,
+                 scene.extruder ? "  " + scene.extruder->progress() : std::string());
       std::fflush(stdout);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -98,9 +102,11 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.set("wall_contacts_final", sys.stats().wall_contacts);
     s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
     s.set("kinetic_energy_max_J", ke_max);
+    if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
     s.write(out.path("summary.json"));
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());
+    if (scene.extruder) return scene.extruder->exit_code();  // escapes, an unsettled pre-fill
   } catch (const std::exception& e) {
     out.fail(e);
   }

@@ -16,6 +16,14 @@ SectionSpec contact_section();
 SectionSpec neighbours_section();
 SectionSpec walls_section();
 SectionSpec output_section();
+SectionSpec barrel_section();
+SectionSpec hopper_section();
+SectionSpec feed_section();
+SectionSpec discharge_section();
+SectionSpec periodic_section();
+SectionSpec kinematics_section();
+SectionSpec prefill_section();
+SectionSpec screw_section();
 SectionSpec plug_section();
 SectionSpec plug_geometry_section();
 SectionSpec plug_operation_section();
@@ -33,6 +41,15 @@ const std::vector<SectionSpec>& schema() {
       neighbours_section(),
       walls_section(),
       output_section(),
+      // The extruder scene ([screw] last: its cross-checks read the other extruder sections).
+      barrel_section(),
+      hopper_section(),
+      feed_section(),
+      discharge_section(),
+      periodic_section(),
+      kinematics_section(),
+      prefill_section(),
+      screw_section(),
       // The solid-plug model (feedzone plug); every plug section is optional.
       plug_section(),
       plug_geometry_section(),
