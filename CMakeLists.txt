@@ -36,6 +36,8 @@ fz_require(nlohmann_json nlohmann_json::nlohmann_json nlohmann-json3-dev)
 fz_require(OpenMP OpenMP::OpenMP_CXX "libgomp1 (part of g++)")
 
 add_compile_options(-Wall -Wextra)
+# sqrt and friends as single instructions: nothing in feedzone reads errno after a math call.
+add_compile_options(-fno-math-errno)
 if(FZ_WERROR)
   add_compile_options(-Werror)
 endif()

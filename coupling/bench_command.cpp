@@ -122,6 +122,7 @@ int run_bench_command(const std::vector<std::string>& args) {
   }
   sys.run(1 + warm);
   const auto rebuilds0 = sys.stats().rebuilds;
+  const dem::StepStats st0 = sys.stats();
   const auto t0 = std::chrono::steady_clock::now();
   sys.run(steps);
   const auto t1 = std::chrono::steady_clock::now();
@@ -132,9 +133,14 @@ int run_bench_command(const std::vector<std::string>& args) {
   fmt::print(
       "feedzone bench scene={} law={} threads={} particles={} steps={} wall_s={:.3f} "
       "particle_steps_per_s={:.4g} per_core={:.4g} rebuilds={} pairs_in_list={} contacts={} "
-      "setup_s={:.2f}\n",
+      "wall_contacts={} setup_s={:.2f} pair_s={:.3f} walls_s={:.3f} neigh_s={:.3f} "
+      "integrate_s={:.3f}\n",
       scene, sc.law, threads, sys.particles().size(), steps, wall, rate, rate / threads,
-      sys.stats().rebuilds - rebuilds0, sys.stats().pair_candidates, sys.stats().contacts, setup);
+      sys.stats().rebuilds - rebuilds0, sys.stats().pair_candidates, sys.stats().contacts,
+      sys.stats().wall_contacts, setup, sys.stats().pair_seconds - st0.pair_seconds,
+      sys.stats().wall_seconds - st0.wall_seconds,
+      sys.stats().neighbour_seconds - st0.neighbour_seconds,
+      sys.stats().integrate_seconds - st0.integrate_seconds);
   return 0;
 }
 

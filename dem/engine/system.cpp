@@ -9,6 +9,7 @@
 #include "dem/engine/system.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -19,6 +20,11 @@
 namespace fz::dem {
 
 namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
 
@@ -162,6 +168,7 @@ class KernelFor final : public ForceKernel {
   void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
                const std::vector<std::vector<std::uint32_t>>& cand, const SystemSettings& s,
                StepStats& stats) override {
+    const auto t_pairs = Clock::now();
     const std::size_t n = p.size();
     const std::size_t np = list.pairs();
     pair_hist_.resize(np);
@@ -264,6 +271,8 @@ class KernelFor final : public ForceKernel {
       }
     }
 
+    stats.pair_seconds += seconds_since(t_pairs);
+    const auto t_walls = Clock::now();
     std::uint64_t wall_contacts = 0;
     wall_hist_.resize(walls.size());
     wall_patch_.resize(walls.size());
@@ -289,6 +298,7 @@ class KernelFor final : public ForceKernel {
     }
     stats.contacts = contacts;
     stats.wall_contacts = wall_contacts;
+    stats.wall_seconds += seconds_since(t_walls);
   }
 
  private:
@@ -526,7 +536,9 @@ void System::rebuild(bool sort) {
 }
 
 void System::compute_forces() {
+  const auto t0 = Clock::now();
   if (!lists_valid_ || list_.stale(p_, wall_motion_since_build())) rebuild(true);
+  stats_.neighbour_seconds += seconds_since(t0);
   kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_);
   forces_valid_ = true;
 }
@@ -543,15 +555,19 @@ void System::kick(Real half_dt) {
 void System::step() {
   if (!forces_valid_) compute_forces();  // first step only
   const Real dt = s_.dt;
+  auto t0 = Clock::now();
   kick(0.5 * dt);
   const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) p_.x[i] += dt * p_.v[i];
+  stats_.integrate_seconds += seconds_since(t0);
   for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
   time_ += dt;
   ++steps_;
   compute_forces();
+  t0 = Clock::now();
   kick(0.5 * dt);
+  stats_.integrate_seconds += seconds_since(t0);
 }
 
 SystemState System::save_state() const {

@@ -42,6 +42,11 @@ struct StepStats {
   std::uint64_t pair_candidates = 0;  // pairs in the Verlet list at the last build
   std::uint64_t contacts = 0;         // pairs with a positive normal force, last step
   std::uint64_t wall_contacts = 0;    // particle-wall contacts with a positive normal force
+  // Cumulative wall-clock time by phase [s] (as LIGGGHTS reports Pair / Neigh / Other).
+  double pair_seconds = 0;       // particle-particle forces
+  double wall_seconds = 0;       // particle-wall forces
+  double neighbour_seconds = 0;  // list rebuilds (sinks, wrapping, sorting, history transfer)
+  double integrate_seconds = 0;  // kicks and drift
 };
 
 class ForceKernel;  // law-specific contact state and force loop (system.cpp)
