@@ -98,6 +98,18 @@ TEST_P(Pour, SettlesToFrictionalRandomPackingAndComesToRest) {
   RecordProperty("packing_fraction", std::to_string(phi));
   std::printf("pour (%s): packing fraction %.4f, KE end/peak %.2e, bed top %.1f mm\n", GetParam(), phi,
               ke_end / ke_peak, top * 1e3);
+  // At rest the walls carry the whole weight: the sum of their reactions is the bed's weight
+  // (the floor alone carries less: the side walls hold part of it by friction, Janssen).
+  Vec3 reaction = Vec3::Zero();
+  Real mass = 0;
+  for (const auto& w : sys.walls()) reaction += w.reaction_force;
+  for (const auto m : p.mass) mass += m;
+  const Vec3 weight = mass * sys.settings().gravity;
+  // (to 1 %: the bed still rings elastically at the 1e-7 kinetic-energy level)
+  EXPECT_LT((reaction - weight).norm(), 1e-2 * weight.norm())
+      << "reaction " << reaction.transpose() << " weight " << weight.transpose();
+  EXPECT_LT(-sys.walls()[0].reaction_force.z(), -weight.z());
+  EXPECT_GT(-sys.walls()[0].reaction_force.z(), 0.5 * -weight.z());
   EXPECT_EQ(sys.ledger().inserted, 2000u);
   EXPECT_EQ(sys.particles().size(), 2000u);
 }
