@@ -2,7 +2,12 @@
 // k = 375 N/m, e = 0.5, mu = 0.29 (pairs and walls), in a cylinder of radius 25.4 mm with a flat
 // floor, dt = 1e-5 s, skin 0.3 d. "fall": inserted at random at rest in a 0.8 m column, the next
 // N steps timed. "dense": a settled bed read from a LAMMPS data file (the one prep_bed.sh
-// writes), the next N steps timed. Prints one line per run with particle-steps per second.
+// writes), the next N steps timed. "screw" (shared/bench/liggghts/in.screw): the seed's Table 2
+// screw and barrel (D_b 50.8 mm, root radius 15.24 mm, lead 50.8 mm, axial flight thickness
+// 5.08 mm) as a periodic section of six turns, the 11,112 pellets of screw_pellets.data, 100 rpm,
+// dt 1e-5 s; the flight, root and barrel are feedzone's analytic walls where LIGGGHTS uses a
+// rotating STL mesh (whose tip has 0.254 mm clearance; ours has none). Prints one line per run
+// with particle-steps per second.
 #include "coupling/bench_command.hpp"
 
 #include <chrono>
@@ -29,10 +34,11 @@ struct SettleScene {
   std::uint64_t n = 25000;
   Real d = 3e-3, rho = 945, k = 375, e = 0.5, mu = 0.29, dt = 1e-5, skinfac = 0.3;
   Real rcyl = 0.0254, hins = 0.8;
+  Real period = 0;  // periodic length along x (screw scene)
   std::uint64_t seed = 32452843;
 };
 
-dem::System make_system(const SettleScene& sc) {
+dem::System make_system(const SettleScene& sc, bool settle_walls) {
   dem::ContactInputs in;
   in.stiffness = sc.k;
   in.restitution = sc.e;
@@ -43,7 +49,9 @@ dem::System make_system(const SettleScene& sc) {
   s.dt = sc.dt;
   s.mu = sc.mu;
   s.skin = sc.skinfac * sc.d;
+  s.period = sc.period;
   dem::System sys(entry->make(in), s);
+  if (!settle_walls) return sys;
   sys.add_wall({"floor", dem::Plane{Vec3::Zero(), Vec3::UnitZ()}, sc.mu, {}, {}, {}});
   sys.add_wall({"cylinder", dem::CylinderInside{Vec3::Zero(), Vec3::UnitZ(), sc.rcyl}, sc.mu, {},
                 {}, {}});
@@ -76,16 +84,50 @@ void read_lammps_bed(dem::System& sys, const std::string& file) {
   if (sys.particles().size() == 0) throw std::runtime_error("no atoms read from " + file);
 }
 
+// The LIGGGHTS screw scene: periodic along x over nturns leads, the screw turning about +x at
+// +2 pi rpm/60 like `fix move/mesh ... rotate axis 1 0 0` (a right-handed flight then conveys
+// towards -x, as in the deck).
+void add_screw(dem::System& sys, const SettleScene& sc, double rpm, double lead, int nturns,
+               dem::FlightDistance distance) {
+  const double rb = 0.0254, rr = 0.01524, e = 0.00508;
+  const double omega = 2 * M_PI * rpm / 60;
+  dem::WallMotion spin;
+  spin.axis = Vec3::UnitX();
+  spin.omega = omega;
+  dem::HelicalFlightParams fp;
+  fp.root_radius = rr;
+  fp.barrel_radius = rb;
+  fp.lead = lead;
+  fp.thickness = e;
+  fp.thickness_kind = dem::FlightThickness::Axial;
+  fp.start_angle = 0;  // flight centre at x = e/2 + L theta / 2 pi (gen_screw.py), one lead early:
+  fp.x0 = 0.5 * e - lead;
+  fp.x1 = nturns * lead + lead;
+  fp.distance = distance;
+  sys.add_wall({"flight", dem::HelicalFlight(fp), sc.mu, spin, {}, {}});
+  sys.add_wall({"root", dem::ScrewRoot::constant(rr, -lead, (nturns + 1) * lead), sc.mu, spin, {},
+                {}});
+  dem::BarrelParams bp;
+  bp.radius = rb;
+  sys.add_wall({"barrel", dem::Barrel(bp), sc.mu, {}, {}, {}});
+}
+
 }  // namespace
 
 int run_bench_command(const std::vector<std::string>& args) {
-  CLI::App app{"feedzone bench: engine throughput on the LIGGGHTS settle scenes"};
+  CLI::App app{"feedzone bench: engine throughput on the LIGGGHTS settle and screw scenes"};
   std::string scene = "fall";
   SettleScene sc;
   std::uint64_t steps = 20000, warm = 0;
   int threads = 1;
   std::string bed;
-  app.add_option("scene", scene, "fall | dense")->check(CLI::IsMember({"fall", "dense"}));
+  app.add_option("scene", scene, "fall | dense | screw")
+      ->check(CLI::IsMember({"fall", "dense", "screw"}));
+  double rpm = 100;
+  std::string flight_distance = "exact";
+  app.add_option("--rpm", rpm, "screw speed (screw)");
+  app.add_option("--flight-distance", flight_distance, "exact | seed (screw)")
+      ->check(CLI::IsMember({"exact", "seed"}));
   app.add_option("--law", sc.law, "linear | walton_braun")
       ->check(CLI::IsMember({"linear", "walton_braun"}));
   app.add_option("--steps", steps, "timed steps");
@@ -99,13 +141,25 @@ int run_bench_command(const std::vector<std::string>& args) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (scene == "dense" && bed.empty()) {
-    fmt::print(stderr, "feedzone: error: bench dense needs --bed FILE (see bench/run_vs_liggghts.sh)\n");
+  if ((scene == "dense" || scene == "screw") && bed.empty()) {
+    fmt::print(stderr,
+               "feedzone: error: bench {} needs --bed FILE (settled_bed.data or "
+               "screw_pellets.data; see bench/run_vs_liggghts.sh)\n",
+               scene);
     return 2;
   }
   omp_set_num_threads(threads);
 
-  auto sys = make_system(sc);
+  const double lead = 0.0508;
+  const int nturns = 6;
+  if (scene == "screw") {
+    sc.period = nturns * lead;
+  }
+  auto sys = make_system(sc, scene != "screw");
+  if (scene == "screw")
+    add_screw(sys, sc, rpm, lead, nturns,
+              flight_distance == "exact" ? dem::FlightDistance::Exact
+                                         : dem::FlightDistance::SeedApproximate);
   const auto t_setup = std::chrono::steady_clock::now();
   if (scene == "fall") {
     dem::Random rng(sc.seed);
@@ -120,6 +174,7 @@ int run_bench_command(const std::vector<std::string>& args) {
   } else {
     read_lammps_bed(sys, bed);
   }
+  if (scene == "screw" && warm == 0) warm = 5000;  // the deck's untimed pre-run
   sys.run(1 + warm);
   const auto rebuilds0 = sys.stats().rebuilds;
   const dem::StepStats st0 = sys.stats();

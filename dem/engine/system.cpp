@@ -188,6 +188,7 @@ class KernelFor final : public ForceKernel {
     const Vec3 g = s.gravity;
     const Real mu = s.mu;
     const Real period = s.period;
+    const Real half_period = 0.5 * period;
     std::uint64_t contacts = 0;
 
     // Position and radius packed in one 32-byte record: the partner lookup touches one cache
@@ -226,7 +227,12 @@ class KernelFor final : public ForceKernel {
           const std::uint32_t j = pj[q];
           const PosRadius pjr = xr[j];
           Vec3 d(pjr.x - pi.x, pjr.y - pi.y, pjr.z - pi.z);
-          if (period > 0) d.x() -= period * std::nearbyint(d.x() / period);  // minimum image
+          if (period > 0) {  // minimum image (|d.x| < 1.5 period between rebuilds)
+            if (d.x() > half_period)
+              d.x() -= period;
+            else if (d.x() < -half_period)
+              d.x() += period;
+          }
           const Real cut = ri + pjr.r;
           const Real d2 = d.squaredNorm();
           if (d2 >= cut * cut) {
