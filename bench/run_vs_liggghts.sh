@@ -8,7 +8,9 @@
 #         THREADS="1"              feedzone --threads N against mpirun -np N (e.g. THREADS="1 2")
 #         REPEATS=3                runs of each code per configuration, alternated in time (ABBA order)
 #         STEPS=20000              timed steps, the same for both codes
-#         FALL_STEPS=$STEPS DENSE_STEPS=$STEPS   per-scene overrides (the fall scene's cost per step grows as
+#         SCENES="screw": the rotating screw (in.screw: 6 periodic turns, 11,112 pellets, 100 rpm,
+#                                  5,000 untimed steps first); feedzone uses its analytic walls
+#         FALL_STEPS=$STEPS DENSE_STEPS=$STEPS SCREW_STEPS=$STEPS   per-scene overrides (the fall scene's cost per step grows as
 #                                  the column lands, so only full 20,000-step fall runs compare with the
 #                                  shared README's figures; the dense bed's cost per step is steady)
 #         BUILD=1                  build build/feedzone first (cmake --build build -j2 --target feedzone)
@@ -41,6 +43,7 @@ REPEATS=${REPEATS:-3}
 STEPS=${STEPS:-20000}
 FALL_STEPS=${FALL_STEPS:-$STEPS}
 DENSE_STEPS=${DENSE_STEPS:-$STEPS}
+SCREW_STEPS=${SCREW_STEPS:-$STEPS}
 BUILD=${BUILD:-1}
 FEEDZONE=${FEEDZONE:-build/feedzone}
 LIGGGHTS_DIR=${LIGGGHTS_DIR:-$REPO/../shared/bench/liggghts}
@@ -172,12 +175,15 @@ EOF
 run_one() {  # code scene law threads rep
   local code=$1 scene=$2 law=$3 nt=$4 rep=$5 model log cmd res t0 t1 load
   model=$(liggghts_model "$law")
-  if [ "$scene" = fall ]; then STEPS=$FALL_STEPS; else STEPS=$DENSE_STEPS; fi
+  case $scene in fall) STEPS=$FALL_STEPS ;; screw) STEPS=$SCREW_STEPS ;; *) STEPS=$DENSE_STEPS ;; esac
   load=$(cut -d' ' -f1 /proc/loadavg)
   if [ "$code" = liggghts ]; then
     log="$OUT/logs/liggghts_${scene}_${model}_np${nt}_r${rep}.log"
-    if [ "$scene" = fall ]; then ARGS="-in in.settle -var nsteps $STEPS"
-    else ARGS="-in in.settle -var dense 1 -var bedfile $BED -var nsteps $STEPS"; fi
+    case $scene in
+      fall) ARGS="-in in.settle -var nsteps $STEPS" ;;
+      screw) ARGS="-in in.screw -var nsteps $STEPS -var npre 5000" ;;
+      *) ARGS="-in in.settle -var dense 1 -var bedfile $BED -var nsteps $STEPS" ;;
+    esac
     cmd="$MPIRUN -np $nt liggghts $ARGS -var model $model -log $log -screen /dev/null"
     echo "# [$(date +%H:%M:%S)] load=$load  (cd $LD && $cmd)"
     t0=$(now); (cd "$LD" && $cmd) > "$log.stdout" 2>&1; t1=$(now)
@@ -187,6 +193,7 @@ run_one() {  # code scene law threads rep
     log="$OUT/logs/feedzone_${scene}_${law}_t${nt}_r${rep}.log"
     cmd="$FZ bench $scene --law $law --steps $STEPS --threads $nt"
     [ "$scene" = dense ] && cmd="$cmd --bed $BED"
+    [ "$scene" = screw ] && cmd="$cmd --bed $LD/screw_pellets.data --warm 5000"
     echo "# [$(date +%H:%M:%S)] load=$load  $cmd"
     t0=$(now); $cmd > "$log" 2>&1; t1=$(now)
     res=$(parse_feedzone "$log" "$nt")
@@ -203,7 +210,7 @@ run_one() {  # code scene law threads rep
 
 T_ALL=$(now)
 for scene in $SCENES; do
-  case $scene in fall|dense) ;; *) echo "error: unknown scene $scene (fall | dense)" >&2; exit 1 ;; esac
+  case $scene in fall|dense|screw) ;; *) echo "error: unknown scene $scene (fall | dense | screw)" >&2; exit 1 ;; esac
   T_SCENE=$(now)
   for law in $LAWS; do
     case $law in linear|walton_braun) ;; *) echo "error: unknown law $law (linear | walton_braun)" >&2; exit 1 ;; esac
