@@ -58,8 +58,8 @@ TEST(CaseErrors, KeyInTheWrongSectionSuggestsItsSection) {
 }
 
 TEST(CaseErrors, UnknownSection) {
-  expect_error(std::string(test::base_case()) + "[hopper]\nx = 1\n", 17,
-               {"unknown section [hopper]"});
+  expect_error(std::string(test::base_case()) + "[cooling]\nx = 1\n", 17,
+               {"unknown section [cooling]"});
   expect_error(std::string(test::base_case()) + "[neighbors]\nskin = 1\n", 17,
                {"unknown section [neighbors]", "did you mean [neighbours]?"});
 }
@@ -199,7 +199,7 @@ TEST(CaseErrors, BadOverrides) {
   check({"contact.restitution=1.5"}, {"contact.restitution = 1.5", "(0, 1]"});
   check({"contact.restitutoin=0.5"},
         {"unknown key contact.restitutoin", "did you mean contact.restitution?"});
-  check({"hopper.rate=1"}, {"unknown section [hopper]"});
+  check({"cooling.rate=1"}, {"unknown section [cooling]"});
   check({"particles.count=ten"}, {"particles.count", "integer"});
   check({"particles.count=2.5"}, {"particles.count", "wrong type"});
   check({"walls[3].friction=0.1"}, {"walls[3]", "1 [[walls]] table"});
