@@ -13,10 +13,10 @@ SectionSpec prefill_section() {
              "is then the longest it may take (a bed not settled by then is an error).",
       .keys =
           {
-              {"prefill.settle_kinetic_energy", ValueType::Real, "", 1e-4, Range::above(0),
+              {"prefill.settle_kinetic_energy", ValueType::Real, "", 1e-3, Range::above(0),
                "Settled when the mean kinetic energy per pellet is below this many m g d (the "
-               "mean pellet's weight times its diameter); 1e-4 is an rms speed of about "
-               "0.014 sqrt(g d), 2.4 mm/s for 3 mm pellets."},
+               "mean pellet's weight times its diameter); 1e-3 is an rms speed of about "
+               "0.045 sqrt(g d), 7.7 mm/s for 3 mm pellets."},
               {"prefill.min_settle_time", ValueType::Real, "s", 0.05, Range::at_least(0),
                "Simulated time after the screw stops before settling is tested."},
               {"prefill.check_interval", ValueType::Integer, "", std::int64_t{1000},
