@@ -10,8 +10,10 @@
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "coupling/checkpointing.hpp"
 #include "coupling/dem_scene.hpp"
 #include "coupling/extruder_scene.hpp"
+#include "coupling/output/checkpoint.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/output/summary.hpp"
 #include "coupling/version.hpp"
@@ -49,12 +51,17 @@ int run_case(const Case& c, const RunOptions& opt) {
   DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
   dem::System& sys = scene.system;
   const double duration = c.real("run.duration");
-  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / scene.time_step.dt - 1e-9));
+  // --from / --resume: the saved state replaces the scene's (InputError here when it does not fit).
+  const RunSpan span = start_run(
+      c, opt, scene, static_cast<std::uint64_t>(std::ceil(duration / scene.time_step.dt - 1e-9)));
+  const std::uint64_t steps = span.end_step;
   double interval = c.real("run.progress_interval");
   if (interval == 0) interval = duration / 20;
   const auto steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / scene.time_step.dt));
 
-  OutputDir out(opt.out_dir, opt.force);
+  OutputDir out = opt.resume_file.empty() ? OutputDir(opt.out_dir, opt.force)
+                                           : OutputDir(opt.out_dir, opt.force, OutputDir::Resume{});
+  Checkpointer checkpoints(c, opt, scene, span, out.path("checkpoint.h5"), out.dir());
   try {
     fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
                "steps, {} thread(s)\n",
@@ -62,12 +69,24 @@ int run_case(const Case& c, const RunOptions& opt) {
                scene.time_step.automatic ? "automatic" : "from the case",
                scene.time_step.stable_limit, steps, threads);
     const auto t0 = std::chrono::steady_clock::now();
-    double ke_max = 0;
+    if (!span.restored.empty())
+      fmt::print("  from {}: t = {:.6g} s, step {}\n", span.restored.string(), sys.time(),
+                 sys.steps());
+    double ke_max = span.ke_max;
+    const std::uint64_t steps_before = sys.steps();
     while (sys.steps() < steps) {
-      const std::uint64_t n = std::min(steps_per_line, steps - sys.steps());
-      advance(scene, n);  // extruder: speed, feed, guard
+      // Progress lines every steps_per_line from the run's start, and stops at checkpoints: the
+      // same steps whether the run was resumed or not, so that ke_max is too.
+      const std::uint64_t line =
+          span.start_step + ((sys.steps() - span.start_step) / steps_per_line + 1) * steps_per_line;
+      const std::uint64_t stop = std::min({line, checkpoints.next_step(sys.steps()), steps});
+      advance(scene, stop - sys.steps());  // extruder: speed, feed, guard
       check_finite(sys);
       if (finished(scene)) break;  // a settled pre-fill ends the run
+      if (stop != line && stop != steps) {
+        checkpoints.at(sys, ke_max, false);
+        continue;
+      }
       const double ke = sys.particles().kinetic_energy();
       ke_max = std::max(ke_max, ke);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -75,6 +94,7 @@ int run_case(const Case& c, const RunOptions& opt) {
                  sys.time(), sys.steps(), ke, sys.stats().contacts, wall,
                  scene.extruder ? "  " + scene.extruder->progress() : std::string());
       std::fflush(stdout);
+      checkpoints.at(sys, ke_max, false);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& led = sys.ledger();
@@ -92,7 +112,8 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.set("simulated_seconds", sys.time());
     s.set("wall_seconds", wall);
     s.set("particle_steps_per_second",
-          wall > 0 ? static_cast<double>(sys.particles().size()) * sys.steps() / wall : 0.0);
+          wall > 0 ? static_cast<double>(sys.particles().size()) * (sys.steps() - steps_before) / wall
+                   : 0.0);
     s.set("ledger", ledger(sys));
     s.set("law", scene.law);
     s.set("dt_s", scene.time_step.dt);
@@ -102,13 +123,19 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.set("wall_contacts_final", sys.stats().wall_contacts);
     s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
     s.set("kinetic_energy_max_J", ke_max);
+    checkpoints.at(sys, ke_max, true);  // every finished run ends with DIR/checkpoint.h5
+    s.set("state_hash", state_hash(sys.particles()));
+    s.set("checkpoint", "checkpoint.h5");
+    if (!span.started_from.empty()) s.set("started_from", span.started_from);
+    s.set("checkpoint_write_seconds", checkpoints.seconds_writing());
     if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
     s.write(out.path("summary.json"));
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());
     if (scene.extruder) return scene.extruder->exit_code();  // escapes, an unsettled pre-fill
   } catch (const std::exception& e) {
-    out.fail(e);
+    if (!checkpoints.written()) out.fail(e);
+    out.fail(std::runtime_error(checkpoints.explain(e.what(), sys)));
   }
   return 0;
 }

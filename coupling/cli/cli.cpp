@@ -3,6 +3,7 @@
 #include "coupling/cli/cli.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "coupling/checkpointing.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/run_case.hpp"
 #include "coupling/version.hpp"
@@ -54,6 +56,8 @@ struct CommandArgs {
   int threads = 0;
   bool force = false;
   std::vector<std::string> rest;  // unparsed arguments (bench)
+  std::string from;               // run --from FILE.h5
+  std::string resume;             // run --resume DIR
 };
 
 struct Command {
@@ -84,20 +88,43 @@ std::filesystem::path out_dir(const CommandArgs& a) {
 }
 
 void declare_run(CLI::App& sub, CommandArgs& a) {
-  add_case(sub, a);
+  sub.add_option("CASE", a.case_file, "Case file (TOML); not with --resume");
   add_out(sub, a);
   add_sets(sub, a);
   sub.add_option("--threads", a.threads, "OpenMP threads (0 = the runtime's default)")
       ->check(CLI::NonNegativeNumber);
   add_force(sub, a);
+  sub.add_option("--from", a.from,
+                 "Start from this checkpoint (e.g. a pre-fill's checkpoint.h5) and run "
+                 "run.duration more")
+      ->type_name("FILE.h5");
+  sub.add_option("--resume", a.resume,
+                 "Continue the stopped run whose output folder is DIR (from DIR.partial/"
+                 "checkpoint.h5) with its own case, to its original end")
+      ->type_name("DIR");
 }
 int run_run(const CommandArgs& a) {
-  const Case c = Case::load(a.case_file, a.sets);
   RunOptions opt;
-  opt.out_dir = out_dir(a);
   opt.threads = a.threads;
   opt.force = a.force;
+  if (!a.resume.empty()) {
+    std::vector<std::string> refused;
+    if (!a.case_file.empty()) refused.push_back("a CASE");
+    if (!a.from.empty()) refused.push_back("--from");
+    if (!a.sets.empty()) refused.push_back("--set");
+    if (!a.out.empty()) refused.push_back("--out");
+    if (!refused.empty())
+      throw InputError({fmt::format(
+          "run --resume {} continues the run with its own case and output folder: it takes no {}",
+          a.resume, fmt::join(refused, ", "))});
+    return resume_run(a.resume, opt);
+  }
+  if (a.case_file.empty())
+    throw InputError({"run needs a CASE file (or --resume DIR to continue a stopped run)"});
+  const Case c = Case::load(a.case_file, a.sets);
+  opt.out_dir = out_dir(a);
   opt.case_path = a.case_file;
+  opt.from = a.from;
   OutputDir::check(opt.out_dir, opt.force);  // refuse before any set-up or simulation
   return run_case(c, opt);
 }

@@ -53,6 +53,12 @@ OutputDir::OutputDir(fs::path dir, bool force) : dir_(std::move(dir)), force_(fo
   fs::create_directories(staging_);
 }
 
+OutputDir::OutputDir(fs::path dir, bool force, Resume) : dir_(std::move(dir)), force_(force) {
+  if (!dir_.has_filename()) dir_ = dir_.parent_path();
+  staging_ = staging_path(dir_);
+  fs::create_directories(staging_);
+}
+
 void OutputDir::commit() {
   if (committed_) return;
   std::error_code ec;

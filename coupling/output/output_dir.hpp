@@ -19,6 +19,12 @@ class OutputDir {
   // folder is removed first).
   OutputDir(std::filesystem::path dir, bool force);
 
+  // For `feedzone run --resume`: adopts the staging folder dir.partial/ of a stopped run with
+  // everything in it (its checkpoint above all), creating it only when missing; nothing is
+  // refused or removed. commit() and fail() as for a fresh folder.
+  struct Resume {};
+  OutputDir(std::filesystem::path dir, bool force, Resume);
+
   const std::filesystem::path& dir() const { return dir_; }          // the final folder
   const std::filesystem::path& staging() const { return staging_; }  // where the run writes now
   std::filesystem::path path(std::string_view name) const { return staging_ / name; }

@@ -1,0 +1,241 @@
+// Starting a run from a checkpoint, writing checkpoints during it, and `--resume` (see
+// checkpointing.hpp).
+#include "coupling/checkpointing.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "coupling/output/output_dir.hpp"
+#include "coupling/version.hpp"
+
+namespace fz::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+CheckpointData read_or_refuse(const fs::path& file) {
+  try {
+    return read_checkpoint(file);
+  } catch (const CheckpointError& e) {
+    throw InputError({e.what()});
+  }
+}
+
+template <class Map>
+auto required(const Map& m, const char* key, const fs::path& file) {
+  const auto it = m.find(key);
+  if (it == m.end())
+    throw InputError({fmt::format(
+        "{}: the checkpoint has no /driver attribute {}: it was not written by `feedzone run`, "
+        "so it cannot be resumed (start a run from it with `feedzone run CASE --from FILE`)",
+        file.string(), key)});
+  return it->second;
+}
+
+// Restores data into the scene, refusing what does not fit it.
+void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c) {
+  const auto& st = data.state;
+  if (data.meta.law != scene.law || st.contacts.law != scene.law)
+    throw InputError({fmt::format(
+        "{}: the checkpoint's contact law is '{}' but the case's is '{}' ({}); a run can only "
+        "continue with the law its contact histories belong to",
+        file.string(), data.meta.law, scene.law, c.where("contact.law"))});
+  if (st.wall_angle.size() != scene.system.walls().size())
+    throw InputError({fmt::format(
+        "{}: the checkpoint has {} wall(s) but the case's scene has {}; a run can only continue "
+        "in a scene with the same walls",
+        file.string(), st.wall_angle.size(), scene.system.walls().size())});
+  try {
+    scene.system.restore_state(st);
+  } catch (const std::exception& e) {
+    throw InputError(
+        {fmt::format("{}: cannot restore it into the case's scene: {}", file.string(), e.what())});
+  }
+}
+
+}  // namespace
+
+RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps) {
+  RunSpan span;
+  span.end_step = steps;
+  if (!opt.resume_file.empty()) {
+    const CheckpointData data = read_or_refuse(opt.resume_file);
+    restore(scene, data, opt.resume_file, c);
+    const auto& m = data.meta;
+    span.start_step = static_cast<std::uint64_t>(required(m.integers, "start_step", opt.resume_file));
+    span.end_step = static_cast<std::uint64_t>(required(m.integers, "end_step", opt.resume_file));
+    span.ke_max = required(m.reals, "kinetic_energy_max_J", opt.resume_file);
+    if (const auto it = m.strings.find("started_from"); it != m.strings.end())
+      span.started_from = it->second;
+    span.restored = opt.resume_file;
+    span.restored_time = data.state.time;
+  } else if (!opt.from.empty()) {
+    const CheckpointData data = read_or_refuse(opt.from);
+    restore(scene, data, opt.from, c);
+    span.start_step = data.state.steps;
+    span.end_step = data.state.steps + steps;
+    span.started_from = opt.from.string();
+    span.restored = opt.from;
+    span.restored_time = data.state.time;
+  }
+  return span;
+}
+
+Checkpointer::Checkpointer(const Case& c, const RunOptions& opt, const DemScene& scene,
+                           const RunSpan& span, fs::path file, fs::path dir)
+    : opt_(opt), span_(span), file_(std::move(file)), dir_(std::move(dir)) {
+  meta_.feedzone_version = fz::version;
+  meta_.case_path = opt.case_path.empty() ? c.file().string() : opt.case_path;
+  meta_.case_hash = c.hash();
+  meta_.case_text = c.resolved_toml();
+  meta_.law = scene.law;
+  // TODO(extruder scene): the hopper feed's generator state, once DemScene carries it; the
+  // scene has no generator after set-up today (insertion happens once, in build_dem_scene).
+  meta_.rng_in_use = false;
+  meta_.integers["start_step"] = static_cast<std::int64_t>(span.start_step);
+  meta_.integers["end_step"] = static_cast<std::int64_t>(span.end_step);
+  meta_.integers["threads"] = omp_get_max_threads();
+  meta_.reals["dt_s"] = scene.time_step.dt;
+  if (!span.started_from.empty()) meta_.strings["started_from"] = span.started_from;
+  const double interval = c.real("output.checkpoint_interval");
+  if (interval > 0)
+    interval_steps_ =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / scene.time_step.dt)));
+  std::error_code ec;
+  if (!opt.resume_file.empty() && fs::equivalent(opt.resume_file, file_, ec)) {
+    last_step_ = scene.system.steps();  // the staging folder's checkpoint is the last good one
+    last_time_ = span.restored_time;
+  }
+}
+
+std::uint64_t Checkpointer::next_step(std::uint64_t now) const {
+  if (interval_steps_ == 0) return std::numeric_limits<std::uint64_t>::max();
+  const std::uint64_t done = now > span_.start_step ? now - span_.start_step : 0;
+  return span_.start_step + (done / interval_steps_ + 1) * interval_steps_;
+}
+
+void Checkpointer::at(const dem::System& sys, double ke_max, bool final) {
+  const std::uint64_t now = sys.steps();
+  const bool due = interval_steps_ > 0 && now > span_.start_step &&
+                   (now - span_.start_step) % interval_steps_ == 0;
+  if (!due && !final) return;
+  if (now != last_step_) {
+    const auto t0 = std::chrono::steady_clock::now();
+    meta_.reals["kinetic_energy_max_J"] = ke_max;
+    meta_.reals["checkpoint_interval_s"] =
+        static_cast<double>(interval_steps_) * sys.settings().dt;
+    write_checkpoint(file_, sys.save_state(), meta_);
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    last_step_ = now;
+    last_time_ = sys.time();
+  }
+  if (!final && opt_.after_checkpoint) opt_.after_checkpoint(sys);
+}
+
+std::string Checkpointer::explain(const std::string& why, const dem::System& sys) const {
+  const std::string stopped =
+      fmt::format("{} (stopped at t = {:.6g} s, step {})", why, sys.time(), sys.steps());
+  if (!written())
+    return fmt::format(
+        "{}; no checkpoint was written before it stopped (output.checkpoint_interval = 0 writes "
+        "one only at the end)",
+        stopped);
+  return fmt::format(
+      "{}; the last good checkpoint is {} (t = {:.6g} s, step {}): continue the run with "
+      "`feedzone run --resume {}`",
+      stopped, file_.string(), last_time_, last_step_, dir_.string());
+}
+
+int resume_run(const fs::path& given, RunOptions opt) {
+  fs::path dir = given;
+  if (!dir.has_filename()) dir = dir.parent_path();
+  fs::path file;
+  std::error_code ec;
+  if (fs::exists(staging_path(dir) / "checkpoint.h5", ec)) {
+    file = staging_path(dir) / "checkpoint.h5";
+  } else if (fs::exists(dir / "checkpoint.h5", ec)) {
+    file = dir / "checkpoint.h5";
+    const std::string s = dir.string();
+    if (s.size() > 8 && s.ends_with(".partial")) {
+      dir = s.substr(0, s.size() - 8);  // given the staging folder itself
+    } else {
+      opt.force = true;  // the run's own folder: replaced by the continued run
+    }
+  } else {
+    throw InputError({fmt::format(
+        "{}: no checkpoint to resume from: neither {} nor {} exists", given.string(),
+        (staging_path(dir) / "checkpoint.h5").string(), (dir / "checkpoint.h5").string())});
+  }
+
+  const CheckpointData data = read_or_refuse(file);
+  const auto end_step = static_cast<std::uint64_t>(required(data.meta.integers, "end_step", file));
+  if (data.state.steps >= end_step)
+    throw InputError({fmt::format(
+        "{}: this run finished (t = {:.6g} s, step {}); nothing to resume. To run on from it: "
+        "`feedzone run CASE --from {}`",
+        file.string(), data.state.time, data.state.steps, file.string())});
+
+  // The case exactly as the run had it: its resolved text, validated again.
+  const fs::path tmp =
+      fs::temp_directory_path() / fmt::format("feedzone-resume-{}.toml", static_cast<long>(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << data.meta.case_text;
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+  }
+  std::optional<Case> c;
+  try {
+    c.emplace(Case::load(tmp));
+  } catch (const InputError& e) {
+    fs::remove(tmp, ec);
+    std::vector<std::string> errors{fmt::format(
+        "{}: the case stored in the checkpoint no longer validates (written by feedzone {}):",
+        file.string(), data.meta.feedzone_version)};
+    errors.insert(errors.end(), e.errors().begin(), e.errors().end());
+    throw InputError(errors);
+  }
+  fs::remove(tmp, ec);
+  if (c->hash() != data.meta.case_hash)
+    throw InputError({fmt::format(
+        "{}: the stored case resolves to hash {} here but {} when the run started (feedzone {} "
+        "then, {} now); the run cannot be continued exactly",
+        file.string(), c->hash(), data.meta.case_hash, data.meta.feedzone_version, fz::version)});
+  if (!data.meta.case_path.empty() && fs::exists(data.meta.case_path, ec)) {
+    try {
+      if (Case::load(data.meta.case_path).hash() != data.meta.case_hash)
+        fmt::print("feedzone: note: {} has changed since the run started; resuming with the case "
+                   "stored in the checkpoint\n",
+                   data.meta.case_path);
+    } catch (const InputError&) {
+      fmt::print("feedzone: note: {} no longer validates; resuming with the case stored in the "
+                 "checkpoint\n",
+                 data.meta.case_path);
+    }
+  }
+
+  const auto threads = data.meta.integers.find("threads");
+  if (opt.threads == 0 && threads != data.meta.integers.end())
+    opt.threads = static_cast<int>(threads->second);
+  if (threads != data.meta.integers.end() && opt.threads != threads->second)
+    fmt::print("feedzone: note: the run started with {} thread(s) and continues with {}; the "
+               "result equals an uninterrupted run's only to rounding\n",
+               threads->second, opt.threads);
+  opt.out_dir = dir;
+  opt.resume_file = file;
+  opt.from.clear();
+  opt.case_path = data.meta.case_path;
+  fmt::print("feedzone: resuming {} from {} (t = {:.6g} s, step {} of {})\n", dir.string(),
+             file.string(), data.state.time, data.state.steps, end_step);
+  return run_case(*c, opt);
+}
+
+}  // namespace fz::coupling

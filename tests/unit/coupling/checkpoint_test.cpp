@@ -1,0 +1,308 @@
+// Checkpoints: the file holds the state field by field; a run stopped after a checkpoint and
+// resumed (or continued with --from) ends bit for bit where the uninterrupted run ends; a failed
+// run leaves its last checkpoint readable and says where it is; a damaged file or one that does
+// not fit the case is refused with exit 2 and a message naming the file.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "coupling/case/case.hpp"
+#include "coupling/checkpointing.hpp"
+#include "coupling/dem_scene.hpp"
+#include "coupling/output/checkpoint.hpp"
+#include "coupling/output/output_dir.hpp"
+#include "coupling/run_case.hpp"
+#include "tests/unit/coupling/case_test_util.hpp"
+
+namespace fz::coupling {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TempDir;
+
+// 300 pellets thrown down into a box: in contact with each other and with the floor and the
+// side walls well before t = 0.02 s (2000 steps of 1e-5 s).
+std::string box_case(double duration, double checkpoint_interval) {
+  return fmt::format(
+      "[run]\nduration = {}\ndt = 1e-5\nseed = 7\n"
+      "[output]\ncheckpoint_interval = {}\n"
+      "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\nvelocity = [0.1, 0, -0.6]\n"
+      "[insert]\nlo = [0.0015, 0.0015, 0.0015]\nhi = [0.0285, 0.0285, 0.03]\n"
+      "[contact]\nlaw = \"walton_braun\"\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
+      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [1, 0, 0]\n"
+      "[[walls]]\ntype = \"plane\"\npoint = [0.03, 0, 0]\nnormal = [-1, 0, 0]\n"
+      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
+      "[[walls]]\ntype = \"plane\"\npoint = [0, 0.03, 0]\nnormal = [0, -1, 0]\n",
+      duration, checkpoint_interval);
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+RunOptions options(const fs::path& dir, const fs::path& case_file) {
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.threads = 1;
+  opt.case_path = case_file.string();
+  return opt;
+}
+
+void expect_same_particles(const dem::SystemState& a, const dem::SystemState& b) {
+  ASSERT_EQ(a.id, b.id);
+  ASSERT_EQ(a.x, b.x);
+  ASSERT_EQ(a.v, b.v);
+  ASSERT_EQ(a.w, b.w);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.steps, b.steps);
+}
+
+TEST(Checkpoint, WriteReadRoundTripIsExactFieldByField) {
+  TempDir tmp;
+  const Case c = Case::load(tmp.write("box.toml", box_case(0.02, 0)));
+  DemScene scene = build_dem_scene(c);
+  scene.system.run(1500);
+  const dem::SystemState st = scene.system.save_state();
+  ASSERT_GT(st.contacts.pair_a.size(), 100u);
+  ASSERT_GT(st.contacts.wall_index.size(), 20u);
+
+  CheckpointMeta meta;
+  meta.feedzone_version = "9.9.9";
+  meta.case_path = "cases/box.toml";
+  meta.case_hash = c.hash();
+  meta.case_text = c.resolved_toml();
+  meta.law = scene.law;
+  meta.rng_state = {1, 0xffffffffffffffffull, 3, 0x8000000000000000ull};
+  meta.rng_in_use = true;
+  meta.reals = {{"screw_angle_rad", 1.25}, {"next_output_s", 0.0125}};
+  meta.integers = {{"end_step", 4000}, {"negative", -5}};
+  meta.strings = {{"started_from", "prefill/checkpoint.h5"}};
+  const fs::path file = tmp.path() / "checkpoint.h5";
+  write_checkpoint(file, st, meta);
+  EXPECT_FALSE(fs::exists(file.string() + fmt::format(".tmp-{}", ::getpid())));
+
+  const CheckpointData back = read_checkpoint(file);
+  EXPECT_EQ(back.meta, meta);
+  const dem::SystemState& r = back.state;
+  EXPECT_EQ(r.time, st.time);
+  EXPECT_EQ(r.steps, st.steps);
+  EXPECT_EQ(r.next_id, st.next_id);
+  EXPECT_EQ(r.inserted, st.inserted);
+  EXPECT_EQ(r.discharged, st.discharged);
+  EXPECT_EQ(r.period_crossings, st.period_crossings);
+  EXPECT_EQ(r.id, st.id);
+  EXPECT_EQ(r.x, st.x);
+  EXPECT_EQ(r.v, st.v);
+  EXPECT_EQ(r.w, st.w);
+  EXPECT_EQ(r.f, st.f);
+  EXPECT_EQ(r.tq, st.tq);
+  EXPECT_EQ(r.radius, st.radius);
+  EXPECT_EQ(r.mass, st.mass);
+  EXPECT_EQ(r.x_build, st.x_build);
+  EXPECT_EQ(r.wall_angle, st.wall_angle);
+  EXPECT_EQ(r.wall_angle_build, st.wall_angle_build);
+  const auto &p = r.contacts, &q = st.contacts;
+  EXPECT_EQ(p.law, q.law);
+  EXPECT_EQ(p.fields, q.fields);
+  EXPECT_EQ(p.pair_a, q.pair_a);
+  EXPECT_EQ(p.pair_b, q.pair_b);
+  EXPECT_EQ(p.pair_values, q.pair_values);
+  EXPECT_EQ(p.pair_touching, q.pair_touching);
+  EXPECT_EQ(p.wall_index, q.wall_index);
+  EXPECT_EQ(p.wall_particle, q.wall_particle);
+  EXPECT_EQ(p.wall_patch, q.wall_patch);
+  EXPECT_EQ(p.wall_values, q.wall_values);
+
+  // Restored into a fresh scene of the same case, it continues exactly as the original.
+  DemScene again = build_dem_scene(c);
+  again.system.restore_state(r);
+  scene.system.run(200);
+  again.system.run(200);
+  expect_same_particles(scene.system.save_state(), again.system.save_state());
+  EXPECT_EQ(state_hash(scene.system.particles()), state_hash(again.system.particles()));
+}
+
+// The uninterrupted run of 4000 steps, against one stopped by a failure right after its
+// checkpoint at step 2130 (not a progress-line step: the resumed run must keep the line schedule,
+// and with it kinetic_energy_max_J) and resumed, and against one of 2000 steps continued with
+// --from for 2000 more.
+TEST(Checkpoint, StoppedAndResumedRunEqualsUninterruptedBitForBit) {
+  TempDir tmp;
+  const fs::path case_file = tmp.write("box.toml", box_case(0.04, 0.0213));
+  const Case c = Case::load(case_file);
+
+  const fs::path whole = tmp.path() / "whole";
+  ASSERT_EQ(run_case(c, options(whole, case_file)), 0);
+  const auto ref = summary(whole);
+  ASSERT_EQ(ref["steps"], 4000);
+  const CheckpointData end = read_checkpoint(whole / "checkpoint.h5");  // every run ends with one
+  EXPECT_EQ(end.state.steps, 4000u);
+  EXPECT_EQ(state_hash(build_dem_scene(c).system.particles()).size(), 16u);
+
+  // A run that fails after its first checkpoint keeps it, readable, and says where it is.
+  const fs::path stopped = tmp.path() / "stopped";
+  RunOptions opt = options(stopped, case_file);
+  opt.after_checkpoint = [](const dem::System& sys) {
+    throw std::runtime_error(fmt::format("simulated failure at step {}", sys.steps()));
+  };
+  try {
+    run_case(c, opt);
+    FAIL() << "the run should have failed";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("simulated failure at step 2130"), std::string::npos) << what;
+    EXPECT_NE(what.find("last good checkpoint is " +
+                        (staging_path(stopped) / "checkpoint.h5").string() +
+                        " (t = 0.0213 s, step 2130)"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("feedzone run --resume " + stopped.string()), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(stopped));
+  const CheckpointData mid = read_checkpoint(staging_path(stopped) / "checkpoint.h5");
+  EXPECT_EQ(mid.state.steps, 2130u);
+  EXPECT_EQ(mid.meta.integers.at("end_step"), 4000);
+  EXPECT_EQ(mid.meta.case_hash, c.hash());
+
+  // --resume DIR: the same end, bit for bit, and the same summary apart from timings.
+  RunOptions resume;
+  resume.threads = 1;
+  ASSERT_EQ(resume_run(stopped, resume), 0);
+  EXPECT_FALSE(fs::exists(staging_path(stopped)));
+  const auto res = summary(stopped);
+  EXPECT_EQ(res["state_hash"], ref["state_hash"]);
+  EXPECT_EQ(res["steps"], ref["steps"]);
+  EXPECT_EQ(res["simulated_seconds"], ref["simulated_seconds"]);
+  EXPECT_EQ(res["kinetic_energy_final_J"], ref["kinetic_energy_final_J"]);
+  EXPECT_EQ(res["kinetic_energy_max_J"], ref["kinetic_energy_max_J"]);
+  EXPECT_EQ(res["contacts_final"], ref["contacts_final"]);
+  EXPECT_EQ(res["case"], ref["case"]);
+  expect_same_particles(read_checkpoint(stopped / "checkpoint.h5").state, end.state);
+
+  // --from: 2000 steps, then 2000 more from its final checkpoint.
+  const fs::path half_case = tmp.write("half.toml", box_case(0.02, 0));
+  const Case half = Case::load(half_case);
+  const fs::path first = tmp.path() / "first", second = tmp.path() / "second";
+  ASSERT_EQ(run_case(half, options(first, half_case)), 0);
+  RunOptions from = options(second, half_case);
+  from.from = first / "checkpoint.h5";
+  ASSERT_EQ(run_case(half, from), 0);
+  const auto cont = summary(second);
+  EXPECT_EQ(cont["state_hash"], ref["state_hash"]);
+  EXPECT_EQ(cont["steps"], 4000);
+  EXPECT_EQ(cont["started_from"], (first / "checkpoint.h5").string());
+  expect_same_particles(read_checkpoint(second / "checkpoint.h5").state, end.state);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Refusals, through the feedzone binary (exit code and stderr).
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+Result feedzone(const TempDir& tmp, const std::string& args) {
+  const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
+  const auto err = tmp.path() / "stderr";
+  const std::string cmd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' " + args +
+                          " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+bool have_binary() { return fs::exists(fs::path(FZ_BINARY_DIR) / "feedzone"); }
+
+// A real checkpoint of the box case after 300 steps, as tmp/good.h5; returns its size.
+std::uintmax_t good_checkpoint(const TempDir& tmp) {
+  const Case c = Case::load(tmp.write("box.toml", box_case(0.003, 0)));
+  EXPECT_EQ(run_case(c, options(tmp.path() / "good", tmp.path() / "box.toml")), 0);
+  fs::copy_file(tmp.path() / "good" / "checkpoint.h5", tmp.path() / "good.h5");
+  return fs::file_size(tmp.path() / "good.h5");
+}
+
+TEST(Checkpoint, TruncatedOrCorruptFileIsRefusedWithExitTwo) {
+  TempDir tmp;
+  const auto size = good_checkpoint(tmp);
+  ASSERT_GT(size, 20000u);
+
+  // Truncated to half, to 100 bytes; bytes overwritten in the middle; not HDF5 at all.
+  fs::copy_file(tmp.path() / "good.h5", tmp.path() / "half.h5");
+  fs::resize_file(tmp.path() / "half.h5", size / 2);
+  fs::copy_file(tmp.path() / "good.h5", tmp.path() / "stub.h5");
+  fs::resize_file(tmp.path() / "stub.h5", 100);
+  fs::copy_file(tmp.path() / "good.h5", tmp.path() / "flipped.h5");
+  {
+    std::fstream f(tmp.path() / "flipped.h5", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2));
+    const std::string junk(64, '\x5a');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  tmp.write("text.h5", "this is not a checkpoint\n");
+  for (const char* name : {"half.h5", "stub.h5", "flipped.h5", "text.h5", "missing.h5"}) {
+    const fs::path file = tmp.path() / name;
+    try {
+      read_checkpoint(file);
+      ADD_FAILURE() << name << " was read";
+    } catch (const CheckpointError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": ", 0), 0u) << e.what();
+    }
+    if (!have_binary()) continue;
+    const Result r = feedzone(tmp, fmt::format("run box.toml --from {} --out out_{}", name, name));
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("feedzone: error: " + std::string(name) + ": "), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(tmp.path() / ("out_" + std::string(name) + ".partial")));
+  }
+
+  // --resume of a stopped run whose checkpoint is damaged.
+  if (!have_binary()) GTEST_SKIP() << "feedzone not built: command-line checks skipped";
+  fs::create_directories(tmp.path() / "broken.partial");
+  fs::copy_file(tmp.path() / "half.h5", tmp.path() / "broken.partial" / "checkpoint.h5");
+  const Result r = feedzone(tmp, "run --resume broken");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("broken.partial/checkpoint.h5: "), std::string::npos) << r.err;
+}
+
+TEST(Checkpoint, FromRefusesAnotherLawOrWallCountAndResumeRefusesAFinishedRun) {
+  if (!have_binary()) GTEST_SKIP() << "feedzone not built";
+  TempDir tmp;
+  good_checkpoint(tmp);
+  Result r = feedzone(tmp, "run box.toml --from good.h5 --set contact.law=linear --out a");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("good.h5: the checkpoint's contact law is 'walton_braun' but the case's "
+                       "is 'linear'"),
+            std::string::npos)
+      << r.err;
+
+  std::string four = box_case(0.003, 0);
+  four = four.substr(0, four.rfind("[[walls]]"));
+  tmp.write("four.toml", four);
+  r = feedzone(tmp, "run four.toml --from good.h5 --out b");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("good.h5: the checkpoint has 5 wall(s) but the case's scene has 4"),
+            std::string::npos)
+      << r.err;
+
+  r = feedzone(tmp, "run --resume good");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("this run finished"), std::string::npos) << r.err;
+  r = feedzone(tmp, "run box.toml --resume good");
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = feedzone(tmp, "run --resume nowhere");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no checkpoint to resume from"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fz::coupling
