@@ -209,19 +209,6 @@ int resume_run(const fs::path& given, RunOptions opt) {
         "{}: the stored case resolves to hash {} here but {} when the run started (feedzone {} "
         "then, {} now); the run cannot be continued exactly",
         file.string(), c->hash(), data.meta.case_hash, data.meta.feedzone_version, fz::version)});
-  if (!data.meta.case_path.empty() && fs::exists(data.meta.case_path, ec)) {
-    try {
-      if (Case::load(data.meta.case_path).hash() != data.meta.case_hash)
-        fmt::print("feedzone: note: {} has changed since the run started; resuming with the case "
-                   "stored in the checkpoint\n",
-                   data.meta.case_path);
-    } catch (const InputError&) {
-      fmt::print("feedzone: note: {} no longer validates; resuming with the case stored in the "
-                 "checkpoint\n",
-                 data.meta.case_path);
-    }
-  }
-
   const auto threads = data.meta.integers.find("threads");
   if (opt.threads == 0 && threads != data.meta.integers.end())
     opt.threads = static_cast<int>(threads->second);
