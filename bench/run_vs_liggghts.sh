@@ -75,7 +75,7 @@ MPI_VERSION=$(dpkg-query -W -f='${Version}' openmpi-bin 2>/dev/null || echo "?")
 
 # ---- 2. decks ----
 if [ ! -f "$LIGGGHTS_DIR/in.settle" ]; then echo "error: no in.settle in $LIGGGHTS_DIR" >&2; exit 1; fi
-for f in in.settle in.model_hooke in.model_hyst in.model_luding prep_bed.sh; do
+for f in in.settle in.screw screw.stl screw_pellets.data in.model_hooke in.model_hyst in.model_luding prep_bed.sh; do
   cp "$LIGGGHTS_DIR/$f" "$LD/$f" && chmod u+w "$LD/$f"
 done
 chmod u+x "$LD/prep_bed.sh"
