@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "coupling/extruder_scene.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/version.hpp"
 
@@ -62,6 +63,60 @@ void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, 
   }
 }
 
+// The extruder driver's state (coupling/extruder_scene.hpp) under "extruder.*" names: what
+// advance() reads to decide the feed batches, the speed and the pre-fill's stop and settling, and
+// the sums its summary reports, so that a resumed extruder run continues exactly.
+void save_extruder(const ExtruderScene& ex, CheckpointMeta& m) {
+  m.reals["extruder.t_start_s"] = ex.t_start;
+  m.reals["extruder.turned_rad"] = ex.turned;
+  m.reals["extruder.rpm_now"] = ex.rpm_now;
+  m.reals["extruder.stop_time_s"] = ex.stop_time;
+  m.reals["extruder.settled_time_s"] = ex.settled_time;
+  m.reals["extruder.torque_sum_Nms"] = ex.torque_sum;
+  m.reals["extruder.power_sum_J"] = ex.power_sum;
+  m.reals["extruder.rotating_time_s"] = ex.rotating_time;
+  m.reals["extruder.torque_now_Nm"] = ex.torque_now;
+  m.integers["extruder.stopped"] = ex.stopped ? 1 : 0;
+  m.integers["extruder.settled"] = ex.settled ? 1 : 0;
+  m.integers["extruder.steps_run"] = static_cast<std::int64_t>(ex.steps_run);
+  m.integers["extruder.escaped"] = static_cast<std::int64_t>(ex.guard.count());
+  if (ex.feed) {
+    m.rng_state = ex.feed->rng().state();
+    m.rng_in_use = true;
+    m.integers["extruder.feed_inserted"] = static_cast<std::int64_t>(ex.feed->inserted());
+  }
+}
+
+void restore_extruder(ExtruderScene& ex, const CheckpointMeta& m, const fs::path& file) {
+  const auto real = [&](const char* k) { return required(m.reals, k, file); };
+  const auto integer = [&](const char* k) { return required(m.integers, k, file); };
+  if (integer("extruder.escaped") > 0)
+    throw InputError({fmt::format(
+        "{}: {} pellet(s) had escaped through the walls before this checkpoint; the run failed "
+        "and is not resumed (start a new one from it with --from if that is wanted)",
+        file.string(), integer("extruder.escaped"))});
+  ex.t_start = real("extruder.t_start_s");
+  ex.turned = real("extruder.turned_rad");
+  ex.rpm_now = real("extruder.rpm_now");
+  ex.stop_time = real("extruder.stop_time_s");
+  ex.settled_time = real("extruder.settled_time_s");
+  ex.torque_sum = real("extruder.torque_sum_Nms");
+  ex.power_sum = real("extruder.power_sum_J");
+  ex.rotating_time = real("extruder.rotating_time_s");
+  ex.torque_now = real("extruder.torque_now_Nm");
+  ex.stopped = integer("extruder.stopped") != 0;
+  ex.settled = integer("extruder.settled") != 0;
+  ex.steps_run = static_cast<std::uint64_t>(integer("extruder.steps_run"));
+  if (ex.feed) {
+    if (!m.rng_in_use)
+      throw InputError({fmt::format("{}: the case feeds pellets but the checkpoint has no feed "
+                                    "generator state",
+                                    file.string())});
+    ex.feed->rng().set_state(m.rng_state);
+    ex.feed->set_inserted(static_cast<std::uint64_t>(integer("extruder.feed_inserted")));
+  }
+}
+
 }  // namespace
 
 RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps) {
@@ -78,6 +133,7 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
       span.started_from = it->second;
     span.restored = opt.resume_file;
     span.restored_time = data.state.time;
+    if (scene.extruder) restore_extruder(*scene.extruder, m, opt.resume_file);
   } else if (!opt.from.empty()) {
     const CheckpointData data = read_or_refuse(opt.from);
     restore(scene, data, opt.from, c);
@@ -86,21 +142,21 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
     span.started_from = opt.from.string();
     span.restored = opt.from;
     span.restored_time = data.state.time;
+    // A new run from the saved state: the screw speed schedule and the feed count from here.
+    if (scene.extruder) scene.extruder->t_start = data.state.time;
   }
   return span;
 }
 
 Checkpointer::Checkpointer(const Case& c, const RunOptions& opt, const DemScene& scene,
                            const RunSpan& span, fs::path file, fs::path dir)
-    : opt_(opt), span_(span), file_(std::move(file)), dir_(std::move(dir)) {
+    : opt_(opt), scene_(scene), span_(span), file_(std::move(file)), dir_(std::move(dir)) {
   meta_.feedzone_version = fz::version;
   meta_.case_path = opt.case_path.empty() ? c.file().string() : opt.case_path;
   meta_.case_hash = c.hash();
   meta_.case_text = c.resolved_toml();
   meta_.law = scene.law;
-  // TODO(extruder scene): the hopper feed's generator state, once DemScene carries it; the
-  // scene has no generator after set-up today (insertion happens once, in build_dem_scene).
-  meta_.rng_in_use = false;
+  meta_.rng_in_use = false;  // the extruder's feed sets it (save_extruder)
   meta_.integers["start_step"] = static_cast<std::int64_t>(span.start_step);
   meta_.integers["end_step"] = static_cast<std::int64_t>(span.end_step);
   meta_.integers["threads"] = omp_get_max_threads();
@@ -133,6 +189,7 @@ void Checkpointer::at(const dem::System& sys, double ke_max, bool final) {
     meta_.reals["kinetic_energy_max_J"] = ke_max;
     meta_.reals["checkpoint_interval_s"] =
         static_cast<double>(interval_steps_) * sys.settings().dt;
+    if (scene_.extruder) save_extruder(*scene_.extruder, meta_);
     write_checkpoint(file_, sys.save_state(), meta_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     last_step_ = now;

@@ -56,6 +56,7 @@ class Checkpointer {
   static constexpr std::uint64_t kNone = static_cast<std::uint64_t>(-1);
   CheckpointMeta meta_;
   const RunOptions& opt_;
+  const DemScene& scene_;
   RunSpan span_;
   std::uint64_t interval_steps_ = 0;  // 0: only at the end
   std::filesystem::path file_, dir_;

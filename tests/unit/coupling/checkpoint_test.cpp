@@ -200,6 +200,36 @@ TEST(Checkpoint, StoppedAndResumedRunEqualsUninterruptedBitForBit) {
   expect_same_particles(read_checkpoint(second / "checkpoint.h5").state, end.state);
 }
 
+// The extruder demo shortened to 3000 steps (the hopper feeds about 170 pellets from its
+// generator in batches, the screw turns): stopped after its checkpoint at step 1170 and resumed,
+// it ends as the uninterrupted run, feed count and screw turns included.
+TEST(Checkpoint, ExtruderRunStoppedAndResumedEqualsUninterrupted) {
+  TempDir tmp;
+  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "extruder-demo.toml";
+  const std::vector<std::string> sets{"run.duration=0.03", "run.progress_interval=0.01",
+                                      "output.checkpoint_interval=0.0117"};
+  const Case c = Case::load(case_file, sets);
+  const fs::path whole = tmp.path() / "whole", stopped = tmp.path() / "stopped";
+  ASSERT_EQ(run_case(c, options(whole, case_file)), 0);
+  RunOptions opt = options(stopped, case_file);
+  opt.after_checkpoint = [](const dem::System&) { throw std::runtime_error("stop"); };
+  EXPECT_THROW(run_case(c, opt), std::runtime_error);
+  const CheckpointData mid = read_checkpoint(staging_path(stopped) / "checkpoint.h5");
+  EXPECT_EQ(mid.state.steps, 1170u);
+  EXPECT_TRUE(mid.meta.rng_in_use);
+  EXPECT_GT(mid.meta.integers.at("extruder.feed_inserted"), 0);
+  RunOptions resume;
+  resume.threads = 1;
+  ASSERT_EQ(resume_run(stopped, resume), 0);
+  const auto ref = summary(whole), res = summary(stopped);
+  EXPECT_GT(ref["ledger"]["inserted"].get<int>(), mid.meta.integers.at("extruder.feed_inserted"));
+  EXPECT_EQ(res["state_hash"], ref["state_hash"]);
+  EXPECT_EQ(res["ledger"], ref["ledger"]);
+  EXPECT_EQ(res["feed"], ref["feed"]);
+  EXPECT_EQ(res["screw_turns"], ref["screw_turns"]);
+  EXPECT_EQ(res["screw_torque"], ref["screw_torque"]);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Refusals, through the feedzone binary (exit code and stderr).
 
