@@ -200,14 +200,21 @@ void HelicalFlight::flank_candidate(const Vec3& p, Real rho, Real ca, Real sa, i
   best.offer(d2, q, face, n, patch);
 }
 
-SurfacePoint HelicalFlight::closest_exact(const Vec3& p) const {
+namespace {
+// Cylindrical coordinates of p about the x axis: radius, cos and sin of the angle (1, 0 on the
+// axis), and the angle theta with y = r cos theta, z = r sin theta.
+struct Polar {
+  Real rho, ca, sa, alpha;
+};
+Polar polar(const Vec3& p) {
   const Real rho = std::hypot(p.y(), p.z());
-  Real ca = 1, sa = 0, alpha = 0;
-  if (rho > 0) {
-    ca = p.y() / rho;
-    sa = p.z() / rho;
-    alpha = std::atan2(p.z(), p.y());
-  }
+  if (rho == 0) return {0, 1, 0, 0};
+  return {rho, p.y() / rho, p.z() / rho, std::atan2(p.z(), p.y())};
+}
+}  // namespace
+
+SurfacePoint HelicalFlight::closest_exact(const Vec3& p) const {
+  const auto [rho, ca, sa, alpha] = polar(p);
   const Vec3 er(0, ca, sa);
   Best best;
 
@@ -305,13 +312,7 @@ SurfacePoint HelicalFlight::closest_exact(const Vec3& p) const {
 }
 
 SurfacePoint HelicalFlight::closest_seed_approximate(const Vec3& p) const {
-  const Real rho = std::hypot(p.y(), p.z());
-  Real ca = 1, sa = 0, alpha = 0;
-  if (rho > 0) {
-    ca = p.y() / rho;
-    sa = p.z() / rho;
-    alpha = std::atan2(p.z(), p.y());
-  }
+  const auto [rho, ca, sa, alpha] = polar(p);
   const Vec3 er(0, ca, sa);
   const Real rc = std::clamp(rho, Rr_, Rb_);
   const Real cphi = rc / std::hypot(rc, b_);

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 
+#include "brute_force.hpp"
 #include "dem/walls/barrel.hpp"
 
 using fz::dem::Barrel;
@@ -18,29 +19,6 @@ namespace {
 constexpr Real kPi = std::numbers::pi_v<Real>;
 constexpr Real kTol = 3e-9;
 
-template <class F>
-Real golden(F&& f, Real lo, Real hi, int iters) {
-  const Real g = 0.5 * (std::sqrt(5.0) - 1);
-  Real a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
-  for (int i = 0; i < iters; ++i) {
-    if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c); }
-    else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d); }
-  }
-  return std::min(fc, fd);
-}
-// min over s ∈ [0, 1] of |p − C(s)|: grid then golden around the best sample.
-template <class C>
-Real curve_min(const C& c, const Vec3& p) {
-  const int n = 400;
-  Real best = 1e300;
-  int bi = 0;
-  for (int i = 0; i <= n; ++i) {
-    const Real d = (p - c(Real(i) / n)).norm();
-    if (d < best) { best = d; bi = i; }
-  }
-  return std::min(best, golden([&](Real s) { return (p - c(s)).norm(); },
-                               std::max<Real>(0, (bi - 1.0) / n), std::min<Real>(1, (bi + 1.0) / n), 60));
-}
 
 BarrelParams table2_barrel() {
   BarrelParams b;
@@ -90,8 +68,8 @@ TEST(Barrel, RimAndFaceAgainstBruteForce) {
     Vec3 p(x, r * std::cos(th), r * std::sin(th));
     if (i % 5 == 0) p.z() += 0.01 * U(rng);  // higher up the throat / beside it
     const auto sp = b.closest(p);
-    const Real rim = std::min({curve_min(line(hw), p), curve_min(line(-hw), p),
-                               curve_min(arc(xa), p), curve_min(arc(xb), p)});
+    const Real rim = std::min({fz::test::curve_min(line(hw), p, 400), fz::test::curve_min(line(-hw), p, 400),
+                               fz::test::curve_min(arc(xa), p, 400), fz::test::curve_min(arc(xb), p, 400)});
     const Real rho = std::hypot(p.y(), p.z());
     const Real pth = std::atan2(p.z(), p.y());
     const bool proj_open = std::abs(x - prm.opening_x) < hl && pth > the && pth < kPi - the;

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "brute_force.hpp"
 #include "dem/walls/helical_flight.hpp"
 
 using fz::dem::FlightDistance;
@@ -41,21 +42,7 @@ HelicalFlightParams table2(int starts = 1) {
 
 Vec3 cyl(Real x, Real r, Real th) { return Vec3(x, r * std::cos(th), r * std::sin(th)); }
 
-template <class F>
-Real golden(F&& f, Real lo, Real hi, int iters, Real* arg) {
-  const Real g = 0.5 * (std::sqrt(5.0) - 1);
-  Real a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a);
-  Real fc = f(c), fd = f(d);
-  for (int i = 0; i < iters; ++i) {
-    if (fc < fd) {
-      b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c);
-    } else {
-      a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d);
-    }
-  }
-  *arg = fc < fd ? c : d;
-  return std::min(fc, fd);
-}
+using fz::test::golden;
 
 // The flight's surface as parametrised pieces S(u, v), u ∈ [u0, u1], v ∈ [0, 1] → point.
 // Independent of the implementation: built from the definition in helical_flight.hpp.

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "brute_force.hpp"
 #include "dem/walls/hopper_throat.hpp"
 
 using fz::dem::HopperThroat;
@@ -16,28 +17,6 @@ using fz::dem::Vec3;
 namespace {
 constexpr Real kPi = std::numbers::pi_v<Real>;
 
-template <class F>
-Real golden(F&& f, Real lo, Real hi, int iters) {
-  const Real g = 0.5 * (std::sqrt(5.0) - 1);
-  Real a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
-  for (int i = 0; i < iters; ++i) {
-    if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c); }
-    else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d); }
-  }
-  return std::min(fc, fd);
-}
-template <class C>
-Real curve_min(const C& c, const Vec3& p) {
-  const int n = 200;
-  Real best = 1e300;
-  int bi = 0;
-  for (int i = 0; i <= n; ++i) {
-    const Real d = (p - c(Real(i) / n)).norm();
-    if (d < best) { best = d; bi = i; }
-  }
-  return std::min(best, golden([&](Real s) { return (p - c(s)).norm(); },
-                               std::max<Real>(0, (bi - 1.0) / n), std::min<Real>(1, (bi + 1.0) / n), 60));
-}
 }  // namespace
 
 TEST(HopperThroat, AgainstBruteForce) {
@@ -58,18 +37,18 @@ TEST(HopperThroat, AgainstBruteForce) {
     for (Real x : {xa, xb}) {
       const bool in = std::abs(p.y()) <= hw && p.z() <= zt && p.y() * p.y() + p.z() * p.z() >= R * R;
       if (in) bf = std::min(bf, std::abs(p.x() - x));
-      bf = std::min(bf, curve_min([&](Real s) { return Vec3(x, -hw + s * 2 * hw, zt); }, p));
+      bf = std::min(bf, fz::test::curve_min([&](Real s) { return Vec3(x, -hw + s * 2 * hw, zt); }, p, 200));
       for (Real y : {-hw, hw})
-        bf = std::min(bf, curve_min([&](Real s) { return Vec3(x, y, ze + s * (zt - ze)); }, p));
-      bf = std::min(bf, curve_min([&](Real s) {
+        bf = std::min(bf, fz::test::curve_min([&](Real s) { return Vec3(x, y, ze + s * (zt - ze)); }, p, 200));
+      bf = std::min(bf, fz::test::curve_min([&](Real s) {
         const Real th = the + s * (kPi - 2 * the);
         return Vec3(x, R * std::cos(th), R * std::sin(th));
-      }, p));
+      }, p, 200));
     }
     for (Real y : {-hw, hw}) {
       if (std::abs(p.x() - prm.x) <= hl && p.z() >= ze && p.z() <= zt) bf = std::min(bf, std::abs(p.y() - y));
       for (Real z : {ze, zt})
-        bf = std::min(bf, curve_min([&](Real s) { return Vec3(xa + s * (xb - xa), y, z); }, p));
+        bf = std::min(bf, fz::test::curve_min([&](Real s) { return Vec3(xa + s * (xb - xa), y, z); }, p, 200));
     }
     // and no sampled face point is closer (checks the region masks)
     for (int j = 0; j < 100; ++j) {
