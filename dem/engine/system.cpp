@@ -437,9 +437,22 @@ Real System::wall_motion_since_build() const {
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const auto& w = walls_[k];
     if (!w.motion.moving() || k >= wall_angle_build_.size()) continue;
-    m = std::max(m, std::abs(w.motion.angle - wall_angle_build_[k]) * sweep_radius(w.shape));
+    m = std::max(m, std::abs(w.motion.angle - wall_angle_build_[k]) * effective_sweep(w));
   }
   return m;
+}
+
+Real System::effective_sweep(const Wall& w) const {
+  // A helical band turned by dθ about its axis is the same band shifted along the axis by b dθ
+  // (b = L / 2π): away from its end caps no surface point moves by more than b dθ, not R_b dθ.
+  // In a periodic domain whose period the flight overhangs at both ends by more than a cutoff,
+  // no particle can reach a cap, so the smaller bound holds everywhere.
+  if (const auto* f = std::get_if<HelicalFlight>(&w.shape); f && s_.period > 0) {
+    const Real reach = 2 * p_.max_radius() + s_.skin;
+    if (f->params().x0 < s_.period_x0 - reach && f->params().x1 > s_.period_x0 + s_.period + reach)
+      return f->helix_b();
+  }
+  return sweep_radius(w.shape);
 }
 
 Real System::min_effective_mass() const {

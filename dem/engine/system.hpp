@@ -101,6 +101,7 @@ class System {
  private:
   void rebuild(bool sort);
   Real wall_motion_since_build() const;  // largest surface displacement of a turning wall [m]
+  Real effective_sweep(const Wall& w) const;  // surface displacement per radian of turn [m]
   void kick(Real half_dt);
 
   Particles p_;

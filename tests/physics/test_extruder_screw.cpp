@@ -191,3 +191,4 @@ TEST(ExtruderScrew, EscapeGuardFindsAPelletInsideTheFlight) {
 
 }  // namespace
 }  // namespace fz::test::extruder
+

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "brute_force.hpp"
+#include "dem/core/random.hpp"
 #include "dem/walls/helical_flight.hpp"
 
 using fz::dem::FlightDistance;
@@ -311,3 +312,39 @@ TEST(HelicalFlight, RefusesImpossibleGeometry) {
   prm.root_radius = prm.barrel_radius;
   EXPECT_THROW(HelicalFlight{prm}, std::invalid_argument);
 }
+
+namespace fz::dem {
+namespace {
+// The neighbour lists of a turning screw rely on this: away from its end caps, turning the flight
+// by dθ about its axis moves no surface point by more than b |dθ| (b = L / 2π), since the turned
+// band is the same band shifted along the axis. So the gap of any point changes by at most
+// b |dθ| — and the bound is reached (a point on a flank sees the whole shift along its normal
+// times cos of the helix angle), so R_b |dθ| would be needlessly loose.
+TEST(HelicalFlight, TurningChangesAGapByAtMostTheAxialShift) {
+  HelicalFlightParams prm;
+  prm.root_radius = 0.01524;
+  prm.barrel_radius = 0.0254;
+  prm.lead = 0.0508;
+  prm.thickness = 0.00508;
+  prm.x0 = -0.2;
+  prm.x1 = 0.3;  // caps far from the sampled points
+  const HelicalFlight f(prm);
+  Random rng(21);
+  Real worst_ratio = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Real r = rng.uniform(0.0, 0.03), th = rng.uniform(-M_PI, M_PI);
+    const Vec3 p(rng.uniform(0.0, 0.1), r * std::cos(th), r * std::sin(th));
+    const Real dth = rng.uniform(-0.05, 0.05);
+    // Turning the flight by dth = evaluating the fixed flight at the point turned by -dth.
+    const Vec3 q(p.x(), std::cos(-dth) * p.y() - std::sin(-dth) * p.z(),
+                 std::sin(-dth) * p.y() + std::cos(-dth) * p.z());
+    const Real change = std::abs(f.closest(q).gap - f.closest(p).gap);
+    const Real bound = f.helix_b() * std::abs(dth);
+    ASSERT_LE(change, bound * (1 + 1e-9) + 1e-15) << "point " << p.transpose() << " dθ " << dth;
+    if (bound > 0) worst_ratio = std::max(worst_ratio, change / bound);
+  }
+  EXPECT_GT(worst_ratio, 0.9);  // the bound is nearly reached: it is the right one, not a loose one
+  EXPECT_LT(f.helix_b(), 0.5 * prm.barrel_radius);
+}
+}  // namespace
+}  // namespace fz::dem
