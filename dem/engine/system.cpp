@@ -575,10 +575,15 @@ void System::step() {
   if (!forces_valid_) compute_forces();  // first step only
   const Real dt = s_.dt;
   auto t0 = Clock::now();
-  kick(0.5 * dt);
   const std::size_t n = p_.size();
+  const Real half_dt = 0.5 * dt;
+  // Half kick and drift in one pass (one parallel region fewer per step).
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) p_.x[i] += dt * p_.v[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
+    p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+    p_.x[i] += dt * p_.v[i];
+  }
   stats_.integrate_seconds += seconds_since(t0);
   for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
   time_ += dt;
