@@ -73,7 +73,7 @@ int run_case(const Case& c, const RunOptions& opt) {
       fmt::print("  from {}: t = {:.6g} s, step {}\n", span.restored.string(), sys.time(),
                  sys.steps());
     double ke_max = span.ke_max;
-    const std::uint64_t steps_before = sys.steps();
+    const std::uint64_t particle_steps_before = sys.stats().particle_steps;
     while (sys.steps() < steps) {
       // Progress lines every steps_per_line from the run's start, and stops at checkpoints: the
       // same steps whether the run was resumed or not, so that ke_max is too.
@@ -112,7 +112,7 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.set("simulated_seconds", sys.time());
     s.set("wall_seconds", wall);
     s.set("particle_steps_per_second",
-          wall > 0 ? static_cast<double>(sys.particles().size()) * (sys.steps() - steps_before) / wall
+          wall > 0 ? static_cast<double>(sys.stats().particle_steps - particle_steps_before) / wall
                    : 0.0);
     s.set("ledger", ledger(sys));
     s.set("law", scene.law);

@@ -588,6 +588,7 @@ void System::step() {
   for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
   time_ += dt;
   ++steps_;
+  stats_.particle_steps += n;
   compute_forces();
   t0 = Clock::now();
   kick(0.5 * dt);

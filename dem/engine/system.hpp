@@ -42,6 +42,7 @@ struct StepStats {
   std::uint64_t pair_candidates = 0;  // pairs in the Verlet list at the last build
   std::uint64_t contacts = 0;         // pairs with a positive normal force, last step
   std::uint64_t wall_contacts = 0;    // particle-wall contacts with a positive normal force
+  std::uint64_t particle_steps = 0;   // sum over steps of the particles integrated
   // Cumulative wall-clock time by phase [s] (as LIGGGHTS reports Pair / Neigh / Other).
   double pair_seconds = 0;       // particle-particle forces
   double wall_seconds = 0;       // particle-wall forces

@@ -12,15 +12,19 @@ TEST(Ledger, SinkRemovesAndCountsEveryParticlePastItsPlane) {
   auto sys = make_system(wb_law(0.5), 0.5 * sphere_mass(), 1.0 / 50);
   sys.add_sink(dem::Plane{Vec3(0.05, 0, 0), -Vec3::UnitX()});  // domain is x < 0.05
   for (int k = 0; k < 40; ++k)
-    sys.add_particle(Vec3(0.004 * k, 0, 0), Vec3(0.3 + 0.01 * k, 0, 0), kRadius, kDensity);
-  std::uint64_t steps = 0;
+    sys.add_particle(Vec3(0, 0.004 * k, 0), Vec3(0.3 + 0.01 * k, 0, 0), kRadius, kDensity);
+  std::uint64_t steps = 0, integrated = 0;
   while (sys.time() < 0.5) {
+    integrated += sys.particles().size();  // the particles this step integrates
     sys.step();
     ++steps;
     ASSERT_EQ(sys.ledger().inserted, sys.particles().size() + sys.ledger().discharged);
   }
   EXPECT_EQ(sys.ledger().discharged, 40u);
   EXPECT_EQ(sys.particles().size(), 0u);
+  // The throughput counter sums the particles actually integrated (not final count x steps).
+  EXPECT_EQ(sys.stats().particle_steps, integrated);
+  EXPECT_LT(integrated, 40 * steps);
 }
 
 TEST(Ledger, PeriodicDomainWrapsCountsAndCollidesAcrossTheBoundary) {
