@@ -1,5 +1,6 @@
 // Case -> extruder walls, feed, speed, guard; and the per-step driver of the extruder scene.
 #include "coupling/extruder_scene.hpp"
+#include "coupling/output/vtk_scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -330,6 +331,9 @@ bool try_write_checkpoint(const std::filesystem::path& file, const dem::SystemSt
 void ExtruderScene::finish(const Case& c, const dem::System& sys, const std::string& law,
                            Summary& s, const std::filesystem::path& folder) const {
   summarise(sys, s);
+  // The screw at its final angle and the pellets, for ParaView (open both files together).
+  write_vtk_scene(folder, sys);
+  s.set("paraview", "walls.vtk pellets.vtk");
   if (!prefill || !settled) return;
   bool written = false;
 #ifdef FZ_EXTRUDER_HAS_CHECKPOINT
