@@ -18,10 +18,9 @@ constexpr Real kPi = std::numbers::pi;
 struct Mesher {
   Triangles& t;
   int wall;
-  Eigen::Matrix3d rot;  // wall frame -> lab
-  Vec3 origin;
+  dem::WallFrame frame;
   int add(const Vec3& p_wall) {
-    t.points.push_back(rot * (p_wall - origin) + origin);
+    t.points.push_back(frame.to_lab(p_wall));
     return static_cast<int>(t.points.size()) - 1;
   }
   // A quad grid over (u, v) in [0,1]^2 mapped by f, nu x nv cells.
@@ -83,7 +82,7 @@ Triangles triangulate_walls(const dem::System& sys, int per_turn) {
   }
   for (std::size_t k = 0; k < sys.walls().size(); ++k) {
     const auto& w = sys.walls()[k];
-    Mesher m{t, static_cast<int>(k), w.motion.rotation(), w.motion.origin};
+    Mesher m{t, static_cast<int>(k), dem::WallFrame(w.motion)};
     if (const auto* f = std::get_if<dem::HelicalFlight>(&w.shape)) mesh(m, *f, per_turn);
     if (const auto* r = std::get_if<dem::ScrewRoot>(&w.shape))
       mesh_cylinder(m, r->params().radius0, r->params().x0, r->params().x1, per_turn);

@@ -28,21 +28,6 @@ double seconds_since(Clock::time_point t0) {
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
 
-// Lab point -> wall frame, and wall-frame vectors back to the lab.
-struct Frame {
-  bool identity = true;
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  Vec3 o = Vec3::Zero();
-  explicit Frame(const WallMotion& m) {
-    if (m.angle != 0) {
-      identity = false;
-      r = m.rotation();
-      o = m.origin;
-    }
-  }
-  Vec3 to_wall(const Vec3& x) const { return identity ? x : Vec3(r.transpose() * (x - o) + o); }
-  Vec3 to_lab_dir(const Vec3& v) const { return identity ? v : Vec3(r * v); }
-};
 }  // namespace
 
 class ForceKernel {
@@ -312,7 +297,7 @@ class KernelFor final : public ForceKernel {
   std::uint64_t wall_forces(const Shape& shape, const Wall& wall,
                             const std::vector<std::uint32_t>& cw, Particles& p, Real dt,
                             std::size_t k) {
-    const Frame frame(wall.motion);
+    const WallFrame frame(wall.motion);
     History* hist = wall_hist_[k].data();
     int* patch = wall_patch_[k].data();
     Vec3* sf = slot_f_.data();
@@ -528,7 +513,7 @@ void System::rebuild(bool sort) {
   wall_candidates_.assign(walls_.size(), {});
   std::vector<std::vector<std::int64_t>> wall_from(walls_.size());
   for (std::size_t k = 0; k < walls_.size(); ++k) {
-    const Frame frame(walls_[k].motion);
+    const WallFrame frame(walls_[k].motion);
     auto& cw = wall_candidates_[k];
     std::visit(
         [&](const auto& shape) {

@@ -1,7 +1,7 @@
 // Escape guard: a signed-gap test of every pellet against every guarded wall.
 #include "dem/observers/escape_guard.hpp"
 
-#include "dem/sources/channel_fill.hpp"
+#include "dem/walls/wall.hpp"
 
 namespace fz::dem {
 

@@ -9,12 +9,6 @@
 
 namespace fz::dem {
 
-Real wall_gap(const Wall& wall, const Vec3& p) {
-  Vec3 q = p;
-  if (wall.motion.angle != 0)
-    q = wall.motion.rotation().transpose() * (p - wall.motion.origin) + wall.motion.origin;
-  return std::visit([&](const auto& shape) { return shape.closest(q).gap; }, wall.shape);
-}
 
 namespace {
 struct Grid {

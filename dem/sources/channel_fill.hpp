@@ -27,7 +27,4 @@ struct ChannelFillRequest {
 // Inserts up to req.count pellets; stops early when one finds no room in max_attempts tries.
 InsertResult fill_channel(System& sys, const ChannelFillRequest& req, Random& rng);
 
-// Signed gap from p to the wall (its own frame follows its motion): > 0 on the open side [m].
-Real wall_gap(const Wall& wall, const Vec3& p);
-
 }  // namespace fz::dem

@@ -50,6 +50,23 @@ struct WallMotion {
   Vec3 surface_velocity(const Vec3& at) const { return omega * axis.cross(at - origin); }
 };
 
+// Lab <-> a wall's own frame at its current angle (identity, without arithmetic, while unturned).
+struct WallFrame {
+  bool identity = true;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Vec3 o = Vec3::Zero();
+  explicit WallFrame(const WallMotion& m) {
+    if (m.angle != 0) {
+      identity = false;
+      r = m.rotation();
+      o = m.origin;
+    }
+  }
+  Vec3 to_wall(const Vec3& x) const { return identity ? x : Vec3(r.transpose() * (x - o) + o); }
+  Vec3 to_lab(const Vec3& x) const { return identity ? x : Vec3(r * (x - o) + o); }
+  Vec3 to_lab_dir(const Vec3& v) const { return identity ? v : Vec3(r * v); }
+};
+
 struct Wall {
   std::string name;
   WallShape shape;
@@ -58,5 +75,11 @@ struct Wall {
   Vec3 reaction_force = Vec3::Zero();   // force the particles exert on the wall, last step [N]
   Vec3 reaction_torque = Vec3::Zero();  // its moment about motion.origin [N m]
 };
+
+// Signed gap from lab point p to the wall at its current angle: > 0 on the open side [m].
+inline Real wall_gap(const Wall& wall, const Vec3& p) {
+  const Vec3 q = WallFrame(wall.motion).to_wall(p);
+  return std::visit([&](const auto& shape) { return shape.closest(q).gap; }, wall.shape);
+}
 
 }  // namespace fz::dem

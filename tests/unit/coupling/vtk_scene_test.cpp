@@ -51,9 +51,7 @@ TEST(VtkScene, EveryVertexLiesOnItsAnalyticSurface) {
   Real worst = 0;
   for (std::size_t k = 0; k < t.points.size(); ++k) {
     const auto& w = sys.walls()[wall_of_point[k]];
-    const Vec3 local = w.motion.rotation().transpose() * (t.points[k] - w.motion.origin) + w.motion.origin;
-    const Real gap = std::visit([&](const auto& s) { return s.closest(local).gap; }, w.shape);
-    worst = std::max(worst, std::abs(gap));
+    worst = std::max(worst, std::abs(dem::wall_gap(w, t.points[k])));
   }
   EXPECT_LT(worst, 1e-9);  // m
 }
