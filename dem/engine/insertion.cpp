@@ -3,44 +3,13 @@
 
 #include <cmath>
 #include <numbers>
-#include <unordered_map>
 #include <vector>
+
+#include "dem/engine/free_space_grid.hpp"
 
 namespace fz::dem {
 
 namespace {
-struct HashGrid {
-  Real h;
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
-  std::vector<Vec3> x;
-  std::vector<Real> r;
-
-  static std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
-    return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791);
-  }
-  std::int64_t coord(Real v) const { return static_cast<std::int64_t>(std::floor(v / h)); }
-  void add(const Vec3& p, Real rad) {
-    cells[key(coord(p.x()), coord(p.y()), coord(p.z()))].push_back(
-        static_cast<std::uint32_t>(x.size()));
-    x.push_back(p);
-    r.push_back(rad);
-  }
-  bool free(const Vec3& p, Real rad) const {
-    const std::int64_t ci = coord(p.x()), cj = coord(p.y()), ck = coord(p.z());
-    for (std::int64_t i = ci - 1; i <= ci + 1; ++i)
-      for (std::int64_t j = cj - 1; j <= cj + 1; ++j)
-        for (std::int64_t k = ck - 1; k <= ck + 1; ++k) {
-          const auto it = cells.find(key(i, j, k));
-          if (it == cells.end()) continue;
-          for (auto q : it->second) {
-            const Real c = rad + r[q];
-            if ((x[q] - p).squaredNorm() < c * c) return false;
-          }
-        }
-    return true;
-  }
-};
-
 Vec3 sample(const BoxRegion& b, Real rad, Random& rng) {
   return {rng.uniform(b.lo.x() + rad, b.hi.x() - rad), rng.uniform(b.lo.y() + rad, b.hi.y() - rad),
           rng.uniform(b.lo.z() + rad, b.hi.z() - rad)};
@@ -69,11 +38,10 @@ Real region_volume(const InsertRegion& region) {
 
 InsertResult insert_random(System& sys, const InsertRequest& req, Random& rng) {
   const Real rmax = 0.5 * req.diameter * (1 + req.spread);
-  HashGrid grid{2 * rmax, {}, {}, {}};
   const Particles& p = sys.particles();
   Real existing_max = 0;
   for (std::size_t k = 0; k < p.size(); ++k) existing_max = std::max(existing_max, p.radius[k]);
-  grid.h = 2 * std::max(rmax, existing_max);
+  FreeSpaceGrid grid(2 * std::max(rmax, existing_max));
   for (std::size_t k = 0; k < p.size(); ++k) grid.add(p.x[k], p.radius[k]);
 
   InsertResult res;
