@@ -179,6 +179,8 @@ void write_file(const fs::path& tmp, const dem::SystemState& st, const Checkpoin
   w.attr(root, "inserted", std::uint64_t{st.inserted});
   w.attr(root, "discharged", std::uint64_t{st.discharged});
   w.attr(root, "period_crossings", std::int64_t{st.period_crossings});
+  w.attr(root, "discharged_mass", st.discharged_mass);
+  w.attr(root, "period_crossing_mass", st.period_crossing_mass);
   w.text(root, "case", meta.case_text);
 
   {
@@ -470,6 +472,8 @@ CheckpointData read_file(const fs::path& file) {
   st.inserted = r.attr<std::uint64_t>(root, "inserted", "/");
   st.discharged = r.attr<std::uint64_t>(root, "discharged", "/");
   st.period_crossings = r.attr<std::int64_t>(root, "period_crossings", "/");
+  st.discharged_mass = r.attr<double>(root, "discharged_mass", "/");
+  st.period_crossing_mass = r.attr<double>(root, "period_crossing_mass", "/");
   m.case_text = r.text(root, "case", "/case");
 
   {

@@ -17,7 +17,7 @@
 
 namespace fz::coupling {
 
-inline constexpr int kCheckpointFormatVersion = 1;
+inline constexpr int kCheckpointFormatVersion = 2;  // 2: ledger masses
 
 struct CheckpointMeta {
   std::string feedzone_version;

@@ -46,7 +46,7 @@ class ForceKernel {
                                const ContactHistories& in) = 0;
   virtual void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
                        const std::vector<std::vector<std::uint32_t>>& wall_candidates,
-                       const SystemSettings& s, StepStats& stats) = 0;
+                       const SystemSettings& s, StepStats& stats, ContactRecord* record) = 0;
 };
 
 namespace {
@@ -152,7 +152,7 @@ class KernelFor final : public ForceKernel {
 
   void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
                const std::vector<std::vector<std::uint32_t>>& cand, const SystemSettings& s,
-               StepStats& stats) override {
+               StepStats& stats, ContactRecord* record) override {
     const auto t_pairs = Clock::now();
     const std::size_t n = p.size();
     const std::size_t np = list.pairs();
@@ -189,9 +189,13 @@ class KernelFor final : public ForceKernel {
     const int nt = n > kParallelMin ? omp_get_max_threads() : 1;
     partner_f_.resize(nt);
     partner_t_.resize(nt);
-#pragma omp parallel num_threads(nt) reduction(+ : contacts)
+    record_pairs_.resize(nt);
+    Real max_frac = 0;
+#pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_frac)
     {
       const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+      auto& rec = record_pairs_[t];
+      rec.clear();
       Vec3* bf = f;
       Vec3* bt = tq;
       if (nth > 1) {
@@ -242,6 +246,18 @@ class KernelFor final : public ForceKernel {
           bf[j] -= r.force;
           bt[j] += pjr.r * arm;
           contacts += r.normal > 0;
+          max_frac = std::max(max_frac, c.overlap / (2 * std::min(ri, pjr.r)));
+          if (record) [[unlikely]] {
+            PairContactRecord pr;
+            pr.i = static_cast<std::uint32_t>(i);
+            pr.j = j;
+            pr.force_on_i = r.force;
+            pr.point = Vec3(pi.x, pi.y, pi.z) + (ri - 0.5 * c.overlap) * c.n;
+            pr.branch = d;
+            pr.overlap = c.overlap;
+            pr.normal = r.normal;
+            rec.push_back(pr);
+          }
         }
         if (nth == 1) {
           f[i] += fi;
@@ -262,6 +278,11 @@ class KernelFor final : public ForceKernel {
       }
     }
 
+    if (record) {
+      record->pairs.clear();
+      for (const auto& rec : record_pairs_) record->pairs.insert(record->pairs.end(), rec.begin(), rec.end());
+      record->walls.clear();
+    }
     stats.pair_seconds += seconds_since(t_pairs);
     const auto t_walls = Clock::now();
     std::uint64_t wall_contacts = 0;
@@ -276,7 +297,7 @@ class KernelFor final : public ForceKernel {
       slot_m_.resize(cw.size());
       std::visit(
           [&](const auto& shape) {
-            wall_contacts += wall_forces(shape, wall, cw, p, dt, k);
+            wall_contacts += wall_forces(shape, wall, cw, p, dt, k, max_frac, record);
           },
           wall.shape);
       Vec3 rf = Vec3::Zero(), rm = Vec3::Zero();
@@ -289,6 +310,7 @@ class KernelFor final : public ForceKernel {
     }
     stats.contacts = contacts;
     stats.wall_contacts = wall_contacts;
+    stats.max_overlap_fraction = max_frac;
     stats.wall_seconds += seconds_since(t_walls);
   }
 
@@ -296,7 +318,7 @@ class KernelFor final : public ForceKernel {
   template <class Shape>
   std::uint64_t wall_forces(const Shape& shape, const Wall& wall,
                             const std::vector<std::uint32_t>& cw, Particles& p, Real dt,
-                            std::size_t k) {
+                            std::size_t k, Real& max_frac, ContactRecord* record) {
     const WallFrame frame(wall.motion);
     History* hist = wall_hist_[k].data();
     int* patch = wall_patch_[k].data();
@@ -304,7 +326,8 @@ class KernelFor final : public ForceKernel {
     Vec3* sm = slot_m_.data();
     const std::size_t m = cw.size();
     std::uint64_t contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts) if (m > kParallelMin)
+    Real frac = max_frac;
+#pragma omp parallel for schedule(static) reduction(+ : contacts) reduction(max : frac) if (m > kParallelMin)
     for (std::size_t s = 0; s < m; ++s) {
       const std::uint32_t i = cw[s];
       const Real ri = p.radius[i];
@@ -334,7 +357,24 @@ class KernelFor final : public ForceKernel {
       sf[s] = -r.force;
       sm[s] = (at - wall.motion.origin).cross(-r.force);
       contacts += r.normal > 0;
+      frac = std::max(frac, overlap / (2 * ri));
     }
+    max_frac = frac;
+    if (record)  // in slot order: the same records on any thread count
+      for (std::size_t s = 0; s < m; ++s) {
+        const std::uint32_t i = cw[s];
+        const SurfacePoint sp = shape.closest(frame.to_wall(p.x[i]));
+        const Real overlap = p.radius[i] - sp.gap;
+        if (overlap <= 0) continue;
+        WallContactRecord wr;
+        wr.i = i;
+        wr.wall = static_cast<std::uint32_t>(k);
+        wr.force_on_i = -sf[s];
+        wr.point = p.x[i] - frame.to_lab_dir(sp.normal) * sp.gap;
+        wr.overlap = overlap;
+        wr.normal = -sf[s].dot(frame.to_lab_dir(sp.normal));
+        record->walls.push_back(wr);
+      }
     return contacts;
   }
 
@@ -350,6 +390,7 @@ class KernelFor final : public ForceKernel {
   std::vector<std::vector<History>> wall_hist_;
   std::vector<std::vector<int>> wall_patch_;
   std::vector<Vec3> slot_f_, slot_m_;
+  std::vector<std::vector<PairContactRecord>> record_pairs_;  // per thread
 };
 
 }  // namespace
@@ -381,6 +422,7 @@ ParticleId System::add_particle(const Vec3& x, const Vec3& v, Real radius, Real 
 }
 
 void System::discharge(std::size_t k) {
+  ledger_.discharged_mass += p_.mass[k];
   p_.remove(k);
   ++ledger_.discharged;
   lists_valid_ = false;
@@ -464,16 +506,19 @@ void System::rebuild(bool sort) {
   for (const auto& sink : sinks_)
     for (std::size_t k = p_.size(); k-- > 0;)
       if (sink.closest(p_.x[k]).gap < 0) {
+        ledger_.discharged_mass += p_.mass[k];
         p_.remove(k);
         ++ledger_.discharged;
       }
   // Periodic: wrap into [x0, x0 + L) and count the crossings.
   if (s_.period > 0)
-    for (auto& x : p_.x) {
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      auto& x = p_.x[k];
       const Real wraps = std::floor((x.x() - s_.period_x0) / s_.period);
       if (wraps != 0) {
         x.x() -= wraps * s_.period;
         ledger_.period_crossings += static_cast<std::int64_t>(wraps);
+        ledger_.period_crossing_mass += wraps * p_.mass[k];
       }
     }
 
@@ -543,9 +588,19 @@ void System::compute_forces() {
   const auto t0 = Clock::now();
   if (!lists_valid_ || list_.stale(p_, wall_motion_since_build())) rebuild(true);
   stats_.neighbour_seconds += seconds_since(t0);
-  kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_);
+  ContactRecord* rec = nullptr;
+  if (record_next_) {
+    rec = &record_;
+    record_next_ = false;
+  }
+  kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_, rec);
+  record_.valid = rec != nullptr;
+  if (rec) record_.step = steps_;
+  for (const auto& field : fields_) field(p_, time_);
   forces_valid_ = true;
 }
+
+void System::add_force_field(ForceField field) { fields_.push_back(std::move(field)); }
 
 void System::kick(Real half_dt) {
   const std::size_t n = p_.size();
@@ -589,6 +644,8 @@ SystemState System::save_state() const {
   st.inserted = ledger_.inserted;
   st.discharged = ledger_.discharged;
   st.period_crossings = ledger_.period_crossings;
+  st.discharged_mass = ledger_.discharged_mass;
+  st.period_crossing_mass = ledger_.period_crossing_mass;
   st.id = p_.id;
   st.x = p_.x;
   st.v = p_.v;
@@ -640,6 +697,8 @@ void System::restore_state(const SystemState& st) {
   ledger_.inserted = st.inserted;
   ledger_.discharged = st.discharged;
   ledger_.period_crossings = st.period_crossings;
+  ledger_.discharged_mass = st.discharged_mass;
+  ledger_.period_crossing_mass = st.period_crossing_mass;
   forces_valid_ = true;
 }
 

@@ -5,11 +5,13 @@
 // No I/O here: observers and writers read the state through const accessors.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
 #include "dem/contact/contact_law.hpp"
 #include "dem/core/particles.hpp"
+#include "dem/engine/contact_record.hpp"
 #include "dem/engine/system_state.hpp"
 #include "dem/neighbours/cell_grid.hpp"
 #include "dem/neighbours/verlet_list.hpp"
@@ -35,6 +37,8 @@ struct Ledger {
   std::uint64_t discharged = 0;
   // Periodic domains: net number of times particles crossed the period end going +x.
   std::int64_t period_crossings = 0;
+  double discharged_mass = 0;       // [kg] mass of the discharged particles
+  double period_crossing_mass = 0;  // [kg] net mass carried across the period end going +x
 };
 
 struct StepStats {
@@ -42,6 +46,9 @@ struct StepStats {
   std::uint64_t pair_candidates = 0;  // pairs in the Verlet list at the last build
   std::uint64_t contacts = 0;         // pairs with a positive normal force, last step
   std::uint64_t wall_contacts = 0;    // particle-wall contacts with a positive normal force
+  // Largest overlap of the last step, as a fraction of the smaller diameter of the pair (of the
+  // particle's diameter for a wall contact): the stability guard reads it.
+  double max_overlap_fraction = 0;
   std::uint64_t particle_steps = 0;   // sum over steps of the particles integrated
   // Cumulative wall-clock time by phase [s] (as LIGGGHTS reports Pair / Neigh / Other).
   double pair_seconds = 0;       // particle-particle forces
@@ -72,6 +79,16 @@ class System {
 
   void step();
   void run(std::uint64_t steps);
+
+  // Body forces beyond gravity (a back-pressure zone, say): called after every force evaluation,
+  // before the second half kick; each may add to p.f (and p.tq) and must not touch anything else.
+  using ForceField = std::function<void(Particles& p, Real time)>;
+  void add_force_field(ForceField field);
+
+  // The next force evaluation records every overlapping contact into contact_record() (one step;
+  // the normal step records nothing). Ask before a step; read after it.
+  void record_contacts_next_step() { record_next_ = true; }
+  const ContactRecord& contact_record() const { return record_; }
 
   const Particles& particles() const { return p_; }
   // For set-up and tests: after changing particles directly, the lists are rebuilt next step.
@@ -113,6 +130,9 @@ class System {
   VerletList list_;
   std::vector<std::vector<std::uint32_t>> wall_candidates_;  // per wall: particle indices
   std::vector<Plane> sinks_;
+  std::vector<ForceField> fields_;
+  bool record_next_ = false;
+  ContactRecord record_;
   bool lists_valid_ = false;
   bool forces_valid_ = false;
   std::vector<ParticleId> built_ids_;   // id of each index when the lists were built

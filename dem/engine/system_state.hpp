@@ -31,6 +31,7 @@ struct SystemState {
   ParticleId next_id = 0;
   std::uint64_t inserted = 0, discharged = 0;
   std::int64_t period_crossings = 0;
+  double discharged_mass = 0, period_crossing_mass = 0;  // [kg]
   std::vector<ParticleId> id;
   std::vector<Vec3> x, v, w, f, tq;
   std::vector<double> radius, mass;
