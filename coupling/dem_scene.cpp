@@ -1,5 +1,6 @@
 // Case -> DEM system.
 #include "coupling/dem_scene.hpp"
+#include "coupling/measurements.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -94,6 +95,7 @@ DemScene build_dem_scene(const Case& c) {
   s.mu = c.real("contact.friction");
   s.skin = c.real("neighbours.skin") * d_max;
   s.cell_factor = c.real("neighbours.cell_size_factor");
+  s.max_overlap_fraction = c.real("run.max_overlap_fraction");
   if (c.declared("periodic")) s.period = c.real("periodic.length");  // over [0, length)
   DemScene scene{dem::System(law, s), ts, c.text("contact.law"), nullptr};
 
@@ -132,10 +134,18 @@ DemScene build_dem_scene(const Case& c) {
 }
 
 void advance(DemScene& scene, std::uint64_t n) {
-  if (scene.extruder)
-    scene.extruder->advance(scene.system, n);
-  else
+  Measurements* m = scene.measurements.get();
+  if (scene.extruder) {
+    scene.extruder->advance(scene.system, n, m);
+  } else if (m) {
+    for (std::uint64_t k = 0; k < n; ++k) {
+      m->before_step(scene.system, 0.0);
+      scene.system.step();
+      m->after_step(scene.system, nullptr, 0.0);
+    }
+  } else {
     scene.system.run(n);
+  }
 }
 
 bool finished(const DemScene& scene) { return scene.extruder && scene.extruder->finished(); }

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 #include <omp.h>
@@ -27,6 +28,15 @@ double seconds_since(Clock::time_point t0) {
 
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
+
+std::string fmt_nonfinite(const Particles& p, std::size_t k, Real time, std::uint64_t steps) {
+  const char* field = !p.x[k].allFinite() ? "position" : !p.v[k].allFinite() ? "velocity"
+                                                                              : "angular velocity";
+  return "particle " + std::to_string(p.id[k]) + " has a non-finite " + field + " at step " +
+         std::to_string(steps) + " (t = " + std::to_string(time) +
+         " s): the time step is too large for the contacts reached (lower run.dt or "
+         "run.dt_fraction) or a contact force diverged";
+}
 
 }  // namespace
 
@@ -491,6 +501,10 @@ Real System::min_effective_mass() const {
 }
 
 void System::rebuild(bool sort) {
+  // A non-finite position would index the cell grid out of range: name it before it does.
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (!p_.x[k].allFinite() || !p_.v[k].allFinite() || !p_.w[k].allFinite())
+      throw StabilityError(fmt_nonfinite(p_, k, time_, steps_));
   // Old lists, by stable id (indices may have changed since they were built).
   const std::size_t old_pairs = list_.partner.size();
   std::vector<std::uint32_t> old_rows = std::move(list_.row_start);
@@ -633,6 +647,14 @@ void System::step() {
   t0 = Clock::now();
   kick(0.5 * dt);
   stats_.integrate_seconds += seconds_since(t0);
+  if (s_.max_overlap_fraction > 0 && stats_.max_overlap_fraction > s_.max_overlap_fraction)
+    throw StabilityError(
+        "a contact overlaps by " + std::to_string(stats_.max_overlap_fraction) +
+        " of the smaller diameter at step " + std::to_string(steps_) + " (t = " +
+        std::to_string(time_) + " s), above run.max_overlap_fraction = " +
+        std::to_string(s_.max_overlap_fraction) +
+        ": the springs are too soft for the load (raise contact.stiffness) or the time step too "
+        "large for the impact speeds (lower run.dt / run.dt_fraction)");
 }
 
 SystemState System::save_state() const {

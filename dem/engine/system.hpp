@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "dem/contact/contact_law.hpp"
@@ -26,6 +27,9 @@ struct SystemSettings {
   Real skin = 0.9e-3;                 // Verlet skin [m]
   Real cell_factor = 1.0;             // cell edge / (2 max R + skin), >= 1
   bool sort_on_rebuild = true;        // reorder particles by cell at each rebuild (locality)
+  // Stability guard: step() throws StabilityError when a contact overlaps by more than this
+  // fraction of the smaller diameter (0 = no limit).
+  Real max_overlap_fraction = 0;
   // Periodic along x over [period_x0, period_x0 + period) when period > 0.
   Real period_x0 = 0;
   Real period = 0;
@@ -55,6 +59,13 @@ struct StepStats {
   double wall_seconds = 0;       // particle-wall forces
   double neighbour_seconds = 0;  // list rebuilds (sinks, wrapping, sorting, history transfer)
   double integrate_seconds = 0;  // kicks and drift
+};
+
+// A step could not be completed physically: a non-finite value in a named field, or an overlap
+// beyond SystemSettings::max_overlap_fraction. what() names the particle, the step and the cause.
+// The state is that of the failed step (do not save it as a good checkpoint).
+struct StabilityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 class ForceKernel;  // law-specific contact state and force loop (system.cpp)

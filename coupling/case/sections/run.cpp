@@ -27,6 +27,10 @@ SectionSpec run_section() {
                "Gravitational acceleration."},
               {"run.progress_interval", ValueType::Real, "s", 0.0, Range::at_least(0),
                "Simulated time between progress lines; 0 = 1/20 of the duration."},
+              {"run.max_overlap_fraction", ValueType::Real, "-", 0.2, Range::open_closed(0, 1),
+               "Stability guard: the run stops (keeping its last good checkpoint) when a contact's "
+               "overlap exceeds this fraction of the smaller diameter (the springs are too soft "
+               "for the load or the step too large for the impact speed)."},
           },
   };
 }
