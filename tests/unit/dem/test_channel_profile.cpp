@@ -371,3 +371,20 @@ TEST(ChannelProfile, RejectsBadInput) {
   std::vector<Real> r(3, 1e-3);
   EXPECT_THROW(prof.observe(view(x, v, r)), std::invalid_argument);
 }
+
+TEST(ChannelProfile, LabFixedWindowFollowsItsLabAngle) {
+  const HelicalFrame frame{HelicalFlight(table2(1, 5))};
+  AcrossChannelBins ab;
+  ab.lab_angle = -kPi / 2;  // the bottom of the barrel
+  ChannelProfile prof(frame, ab);
+  const std::vector<Vec3> none;
+  const std::vector<Real> no_r;
+  for (Real angle : {0.0, -0.5, -2.0, -7.0}) {
+    prof.observe(view(none, none, no_r, angle));
+    // The window's centre line is at the lab angle, within half a pitch of 2.5 D_b.
+    const Real lab = frame.theta_at(prof.window_s(), 0) + angle;
+    EXPECT_NEAR(std::remainder(lab - ab.lab_angle.value(), 2 * kPi), 0, 1e-12);
+    EXPECT_LE(std::abs(frame.axial_at_s(prof.window_s()) - 2.5 * 0.0508), frame.pitch() / 2);
+  }
+  EXPECT_EQ(prof.observations(), 4u);
+}
