@@ -34,18 +34,23 @@ constexpr const char* required_sections[] = {"plug", "plug_geometry", "plug_oper
 
 // K as a constant, or the table K_value against K_<abscissa> (the section's CrossCheck has made
 // sure exactly one form is given, with matching lengths). The case key names the table in
-// fz::plug's messages.
-Table1D constant_or_table(const Case& c, const std::string& key, const std::string& abscissa) {
+// fz::plug's messages. A position abscissa is shifted so that the plug's l = 0 is at
+// `position_origin` of the case's positions.
+Table1D constant_or_table(const Case& c, const std::string& key, const std::string& abscissa,
+                          double position_origin) {
   if (c.has(key)) return Table1D::constant(c.real(key), key);
-  return Table1D(c.reals(key + "_" + abscissa), c.reals(key + "_value"), key);
+  std::vector<double> x = c.reals(key + "_" + abscissa);
+  if (abscissa == "position")
+    for (double& xi : x) xi -= position_origin;
+  return Table1D(std::move(x), c.reals(key + "_value"), key);
 }
 
-fz::plug::FrictionLaw friction(const Case& c, const std::string& key) {
+fz::plug::FrictionLaw friction(const Case& c, const std::string& key, double position_origin) {
   if (c.has(key + "_temperature"))
     return fz::plug::FrictionLaw::of_temperature(
         Table1D(c.reals(key + "_temperature"), c.reals(key + "_value"), key),
-        constant_or_table(c, "plug_friction.temperature_profile", "position"));
-  return fz::plug::FrictionLaw::of_position(constant_or_table(c, key, "position"));
+        constant_or_table(c, "plug_friction.temperature_profile", "position", position_origin));
+  return fz::plug::FrictionLaw::of_position(constant_or_table(c, key, "position", position_origin));
 }
 
 fz::plug::BulkDensityLaw bulk_density(const Case& c) {
@@ -90,9 +95,11 @@ constexpr std::pair<const char*, const char*> plug_input_keys[] = {
 
 bool word_char(char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; }
 
+}  // namespace
+
 // A refusal from fz::plug as an InputError of the case: prefixed with the file, line and key of
 // the input it names (its first word, or the first "name =" / "name f_" in it), else the file.
-InputError case_error(const Case& c, const std::string& message) {
+InputError plug_case_error(const Case& c, const std::string& message) {
   std::string key;
   std::size_t best = std::string::npos;
   auto consider = [&](const std::string& token, const std::string& case_key) {
@@ -123,7 +130,7 @@ InputError case_error(const Case& c, const std::string& message) {
   return InputError({fmt::format("{}: {}: {}", w, key, message)});
 }
 
-PlugCase build_plug_case(const Case& c) {
+PlugCase plug_case_from(const Case& c, double position_origin) {
   std::string missing;
   for (const char* s : required_sections)
     if (!c.declared(s)) missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", s);
@@ -179,22 +186,20 @@ PlugCase build_plug_case(const Case& c) {
   }
 
   try {
-    g.depth = constant_or_table(c, "plug_geometry.channel_depth", "position");
-    in.barrel_friction = friction(c, "plug_friction.barrel");
-    in.screw_friction = friction(c, "plug_friction.screw");
+    g.depth = constant_or_table(c, "plug_geometry.channel_depth", "position", position_origin);
+    in.barrel_friction = friction(c, "plug_friction.barrel", position_origin);
+    in.screw_friction = friction(c, "plug_friction.screw", position_origin);
     in.bulk_density = bulk_density(c);
     in.validate();  // the physics' own limits (names the input and the limit)
   } catch (const fz::plug::InputError& e) {
-    throw case_error(c, e.what());
+    throw plug_case_error(c, e.what());
   }
   return pc;
 }
 
-}  // namespace
-
 PlugCase load_plug_case(const std::filesystem::path& case_file,
                         const std::vector<std::string>& overrides) {
-  return build_plug_case(Case::load(case_file, overrides));
+  return plug_case_from(Case::load(case_file, overrides));
 }
 
 namespace {
@@ -363,7 +368,7 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
         const std::vector<std::string>& overrides) {
   OutputDir::check(out_dir, force);  // refuse before solving
   const Case c = Case::load(case_file, overrides);
-  const PlugCase pc = build_plug_case(c);
+  const PlugCase pc = plug_case_from(c);
   const PlugInput& in = pc.input;
   constexpr double rad2deg = 180.0 / std::numbers::pi;
 
@@ -381,7 +386,7 @@ int run(const std::filesystem::path& case_file, const std::filesystem::path& out
         break;
     }
   } catch (const fz::plug::InputError& e) {
-    throw case_error(c, e.what());  // nothing written yet
+    throw plug_case_error(c, e.what());  // nothing written yet
   }
 
   std::cout << "feedzone " << fz::version << " plug: " << fz::plug::to_string(in.model) << ", "
@@ -469,7 +474,7 @@ int run_plug_command(const std::filesystem::path& case_file, const std::filesyst
   } catch (const fz::coupling::InputError& e) {
     for (const std::string& line : e.errors()) std::cerr << "feedzone: error: " << line << "\n";
     return 2;
-  } catch (const fz::plug::InputError& e) {  // not expected: build_plug_case and run convert them
+  } catch (const fz::plug::InputError& e) {  // not expected: plug_case_from and run convert them
     std::cerr << "feedzone: error: " << case_file.string() << ": " << e.what() << "\n";
     return 2;
   } catch (const fz::plug::SolverError& e) {

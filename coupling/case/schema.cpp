@@ -31,6 +31,8 @@ SectionSpec plug_friction_section();
 SectionSpec plug_bulk_density_section();
 SectionSpec plug_stress_ratios_section();
 SectionSpec plug_solver_section();
+SectionSpec back_pressure_section();
+SectionSpec coupling_section();
 
 const std::vector<SectionSpec>& schema() {
   static const std::vector<SectionSpec> table = {
@@ -58,6 +60,9 @@ const std::vector<SectionSpec>& schema() {
       plug_bulk_density_section(),
       plug_stress_ratios_section(),
       plug_solver_section(),
+      // The DEM <-> plug coupling (after both: their checks read the extruder and plug sections).
+      back_pressure_section(),
+      coupling_section(),
   };
   return table;
 }

@@ -1,0 +1,113 @@
+// The whole feed section, DEM and plug together: one-way (one DEM run, then the plug hand-off) or
+// two-way (the plug model's pressure at the DEM's downstream boundary becomes the DEM's back
+// pressure, under-relaxed, until the boundary pressure and the mass flow settle). The DEM is a
+// callable, so the driver is tested with cheap synthetic ones; plug_side_from_case builds the
+// real plug side from a case. SI units throughout.
+#pragma once
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coupling/handoff/plug_handoff.hpp"
+#include "coupling/transition/transition_detector.hpp"
+#include "dem/boundaries/back_pressure.hpp"
+
+namespace fz::coupling {
+
+class Case;
+
+// What one DEM run at a given back pressure hands back.
+struct DemOutcome {
+  double mass_flow = 0;         // G through the domain (discharge), [kg/s]
+  double bulk_density = 0;      // packing x pellet density at the interface [kg/m^3]
+  double interface_stress = 0;  // mean axial stress at the interface [Pa]
+  TransitionResult transition;  // the detector's answer on this run's axial profile
+};
+
+using RunDem = std::function<DemOutcome(double back_pressure_Pa)>;
+
+// The plug side of the iteration.
+struct PlugSide {
+  // The hand-off for an interface (the transition, or the fallback position).
+  std::function<HandoffResult(const InterfaceState&)> hand_off;
+  // The plug model's pressure at the DEM's downstream boundary for that interface [Pa].
+  std::function<double(const InterfaceState&, const HandoffResult&)> boundary_pressure;
+};
+
+struct FeedSectionSettings {
+  enum class Mode { one_way, two_way } mode = Mode::one_way;
+  double initial_back_pressure = 0;  // P_0 for the first DEM run [Pa] (one-way: the only one)
+  double relaxation = 0.5;           // omega in (0, 1]: P_{k+1} = P_k + omega (P_plug,k - P_k)
+  double pressure_tolerance = 0.02;  // |P_plug,k - P_k| / max(P_plug,k, P_k, 1 Pa)
+  double mass_flow_tolerance = 0.02; // |G_k - G_{k-1}| / G_k
+  int max_iterations = 10;           // DEM runs in two-way mode
+  // Where to hand over when a run shows no transition (e.g. the upstream face of the
+  // back-pressure zone, where the bed's stress is the back pressure by construction); nullopt:
+  // no hand-off (one-way: reported; two-way: an error).
+  std::optional<double> fallback_interface_position;  // [m]
+
+  void validate() const;  // std::invalid_argument naming the setting and its range
+};
+
+struct IterationRecord {
+  int iteration = 0;               // 0-based DEM run
+  double back_pressure = 0;        // P_k applied [Pa]
+  double mass_flow = 0;            // G_k [kg/s]
+  double interface_stress = 0;     // [Pa]
+  double interface_position = 0;   // [m]
+  bool transition_found = false;
+  double plug_pressure = 0;        // P_plug,k at the DEM boundary [Pa]
+  double pressure_residual = 0;    // relative, as in FeedSectionSettings
+  double mass_flow_residual = 0;   // relative; infinity at iteration 0
+};
+
+struct FeedSectionResult {
+  FeedSectionSettings::Mode mode = FeedSectionSettings::Mode::one_way;
+  bool converged = false;          // two-way: both residuals within tolerance; one-way: true
+  int iterations = 0;              // DEM runs
+  std::vector<IterationRecord> history;
+  DemOutcome dem;                  // the last DEM run
+  std::optional<HandoffResult> plug;  // absent: no transition and no fallback (one-way)
+};
+
+// Two-way iteration out of iterations; what() names the limit and the last residuals; history()
+// is the whole record.
+class IterationLimitError : public std::runtime_error {
+ public:
+  IterationLimitError(const std::string& message, std::vector<IterationRecord> history)
+      : std::runtime_error(message), history_(std::move(history)) {}
+  const std::vector<IterationRecord>& history() const { return history_; }
+
+ private:
+  std::vector<IterationRecord> history_;
+};
+
+// Runs the feed section. Two-way: P_0 = initial_back_pressure; for k = 0, 1, ...: DEM at P_k,
+// hand-off, P_plug,k; converged when the pressure residual and (k >= 1) the mass-flow residual are
+// within tolerance; else P_{k+1} = P_k + omega (P_plug,k - P_k). IterationLimitError after
+// max_iterations runs; std::runtime_error when a two-way run shows no transition and no fallback
+// is set.
+FeedSectionResult run_feed_section(const RunDem& run_dem, const PlugSide& plug,
+                                   const FeedSectionSettings& settings);
+
+// The plug side from a case: hand_off = solve_handoff(case, interface); boundary pressure at the
+// DEM's downstream boundary x = dem_boundary_x [m] (screw.length): with an end pressure in the
+// case (plug.pressure_out at the end of the solids-conveying length), the pressure at x that,
+// carried downstream with the DEM's G, gives that end pressure (secant on ln P over plug solves);
+// without one, the hand-off's own profile read at x (forward from the transition).
+PlugSide plug_side_from_case(const Case& c, double dem_boundary_x);
+
+// The [coupling] section's settings (mode, relaxation, tolerances, max iterations).
+FeedSectionSettings feed_section_settings(const Case& c);
+// The [coupling] section's criteria (thresholds, sustain length, windows required).
+TransitionCriteria transition_criteria(const Case& c);
+// The [back_pressure] zone for the extruder scene: x_end = screw.length, A from [barrel] and
+// [screw] (annulus minus the flights' axial share, axial thickness as the flight converts it),
+// zone_length (default 4 particles.diameter), ramp_time, share. The scene adds it with
+// sys.add_force_field(fz::dem::as_force_field(zone)), zone = make_shared<BackPressureZone>(
+// back_pressure_params(c), sys.time()).
+fz::dem::BackPressureParams back_pressure_params(const Case& c);
+
+}  // namespace fz::coupling

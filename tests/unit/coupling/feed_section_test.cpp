@@ -1,0 +1,290 @@
+// The DEM -> plug hand-off and the feed-section iteration (coupling/handoff/plug_handoff.*,
+// coupling/feed_section.*), and the [coupling] / [back_pressure] case sections: interface values
+// round-trip unchanged (SI) through the summary's JSON; the hand-off solves the plug section from
+// the transition with the DEM's G, P1 and rho_b; the end-pressure feedback is the exact
+// exponential of eq (1.7); a synthetic DEM (G falling linearly with back pressure) converges to
+// the analytic fixed point and refuses cleanly past the iteration limit; the case sections'
+// defaults and cross-checks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coupling/case/case.hpp"
+#include "coupling/feed_section.hpp"
+#include "coupling/handoff/plug_handoff.hpp"
+#include "coupling/output/summary.hpp"
+#include "tests/unit/coupling/case_test_util.hpp"
+
+namespace fz::coupling {
+namespace {
+
+using test::TempDir;
+
+// The seed extruder, 5 turns of DEM with an open discharge and a back-pressure zone, then the
+// plug to 10 turns against 1e5 Pa.
+std::string coupled_case(const std::string& coupling_extra = "",
+                         const std::string& back_pressure_extra = "") {
+  return "[run]\nduration = 0.01\ndt = 1e-5\n"
+         "[contact]\nstiffness = 375\nrestitution = 0.5\n"
+         "[particles]\ncount = 200\ndiameter = 0.003\ndensity = 945\n"
+         "[kinematics]\nrpm = 100.0\n"
+         "[output]\nsummary_only = true\n"
+         "[barrel]\ndiameter = 0.0508\n"
+         "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
+         "length = 0.254\n"
+         "[discharge]\ntype = \"open\"\n"
+         "[plug]\npressure_in = 1.0e3\npressure_out = 1.0e5\n"
+         "[plug_geometry]\nbarrel_diameter = 0.0508\nchannel_depth = 0.01016\nlead = 0.0508\n"
+         "flight_width = 0.00508\nflights = 1\nlength = 0.508\n"
+         "[plug_operation]\nscrew_speed_rpm = 100.0\n"
+         "[plug_friction]\nbarrel = 0.28\nscrew = 0.25\n"
+         "[plug_bulk_density]\nlaw = \"constant\"\nvalue = 524.475\n"
+         "[back_pressure]\npressure = 1000.0\n" +
+         back_pressure_extra + "[coupling]\n" + coupling_extra;
+}
+
+int line_of(const std::string& text, const std::string& what) {
+  const auto at = text.find(what);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+void expect_refused(const std::string& text, const std::string& line_text,
+                    const std::vector<std::string>& fragments) {
+  TempDir tmp;
+  const auto file = tmp.write("x.toml", text);
+  try {
+    Case::load(file);
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    const std::string at = file.string() + ":" + std::to_string(line_of(text, line_text)) + ":";
+    EXPECT_NE(msg.find(at), std::string::npos) << "expected " << at << " in\n" << msg;
+    for (const auto& f : fragments)
+      EXPECT_NE(msg.find(f), std::string::npos) << "expected '" << f << "' in\n" << msg;
+  }
+}
+
+TEST(Handoff, InterfaceValuesRoundTripUnchangedThroughTheSummary) {
+  const InterfaceState s = interface_from_dem(0.0301234567891, 0.5876543, 945.0, 1234.56789e0,
+                                              0.1651);
+  EXPECT_DOUBLE_EQ(s.bulk_density, 0.5876543 * 945.0);
+  Summary sum;
+  const nlohmann::ordered_json j = to_json(s);
+  for (const auto& [k, v] : j.items()) sum.set(k, v.get<double>());
+  const auto back = interface_from_json(nlohmann::ordered_json::parse(sum.dump()));
+  EXPECT_EQ(back.mass_flow, s.mass_flow);  // exact: SI in, SI out, no unit conversion
+  EXPECT_EQ(back.bulk_density, s.bulk_density);
+  EXPECT_EQ(back.stress, s.stress);
+  EXPECT_EQ(back.position, s.position);
+  EXPECT_TRUE(sum.contains("mass_flow_kg_per_s") && sum.contains("stress_Pa"));
+  EXPECT_THROW(interface_from_json(nlohmann::ordered_json::object()), std::exception);
+}
+
+TEST(Handoff, SolvesTheSectionFromTheTransitionWithTheDemValues) {
+  TempDir tmp;
+  const Case c = Case::load(tmp.write("c.toml", coupled_case("solids_conveying_length = 0.508\n")));
+  const InterfaceState s = interface_from_dem(0.0125, 0.555, 945.0, 800.0, 0.1524);  // 3 turns
+  const HandoffResult h = solve_handoff(c, s);
+  EXPECT_DOUBLE_EQ(h.input.geometry.length, 0.508 - 0.1524);
+  EXPECT_EQ(h.solution.pressure_in, 800.0);
+  EXPECT_EQ(h.solution.mass_flow, 0.0125);
+  EXPECT_DOUBLE_EQ(h.solution.profile.front().bulk_density, 0.555 * 945.0);
+  // Open-discharge comparison: the seed's 0.9704 kg/h/rpm (channel area) at rho_b = 0.555*945.
+  ASSERT_TRUE(h.open_discharge.has_value());
+  EXPECT_NEAR(h.open_discharge->specific_output, 0.9704, 5e-4);
+  // 45 kg/h is below G0 = 97 kg/h: the pressure rises, exponentially (eq 1.7).
+  const double g = h.solution.profile.front().log_pressure_gradient;
+  EXPECT_GT(g, 0);
+  EXPECT_NEAR(std::log(h.pressure_out() / 800.0), g * (0.508 - 0.1524), 1e-7);
+  std::printf("hand-off: G = 45 kg/h from x = 0.1524 m at 800 Pa -> %.6g Pa at 0.508 m; open "
+              "discharge %.4f kg/h/rpm\n",
+              h.pressure_out(), h.open_discharge->specific_output);
+
+  // "case": the [plug_bulk_density] law instead of the DEM's value.
+  TempDir t2;
+  const Case cc = Case::load(t2.write("c.toml", coupled_case("bulk_density = \"case\"\n")));
+  const auto hc = solve_handoff(cc, interface_from_dem(0.0125, 0.60, 945.0, 800.0, 0.1524));
+  EXPECT_DOUBLE_EQ(hc.solution.profile.front().bulk_density, 524.475);
+  EXPECT_DOUBLE_EQ(hc.input.geometry.length, 0.508 - 0.1524);  // default: plug_geometry.length
+
+  // Refusals name what is wrong.
+  EXPECT_THROW(solve_handoff(c, interface_from_dem(0.0125, 0.555, 945.0, 0.0, 0.1524)),
+               InputError);
+  try {
+    solve_handoff(c, interface_from_dem(0.0125, 0.555, 945.0, 800.0, 0.6));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("coupling.solids_conveying_length"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Handoff, EndPressureFeedbackIsTheExactExponential) {
+  TempDir tmp;
+  const Case c = Case::load(tmp.write("c.toml", coupled_case()));
+  const PlugSide side = plug_side_from_case(c, 0.254);
+  const InterfaceState s = interface_from_dem(0.0125, 0.555, 945.0, 800.0, 0.1524);
+  const HandoffResult h = side.hand_off(s);
+  const double P_b = side.boundary_pressure(s, h);
+  const double g = h.solution.profile.front().log_pressure_gradient;  // constant: d ln P / dl
+  EXPECT_NEAR(std::log(P_b), std::log(1.0e5) - g * (0.508 - 0.254), 1e-7);
+  std::printf("end-pressure feedback: P(0.254 m) = %.6g Pa for 1e5 Pa at 0.508 m, G = 45 kg/h\n",
+              P_b);
+}
+
+// Synthetic DEM: G = G0 (1 - P / Pm), interface stress = P, a plug at 3 turns. Synthetic plug:
+// P_plug = a - b G. Fixed point P* = (a - b G0) / (1 - b G0 / Pm).
+constexpr double G0 = 0.03, Pm = 2.0e4, a = 1.2e4, b = 2.0e5;
+
+RunDem synthetic_dem(int* calls) {
+  return [calls](double P) {
+    ++*calls;
+    DemOutcome d;
+    d.mass_flow = G0 * (1 - P / Pm);
+    d.bulk_density = 560;
+    d.interface_stress = std::max(P, 1.0);
+    d.transition.found = true;
+    d.transition.x = 0.1524;
+    return d;
+  };
+}
+
+PlugSide synthetic_plug(int* calls) {
+  PlugSide p;
+  p.hand_off = [calls](const InterfaceState& s) {
+    ++*calls;
+    HandoffResult h;
+    h.interface = s;
+    return h;
+  };
+  p.boundary_pressure = [](const InterfaceState& s, const HandoffResult&) {
+    return a - b * s.mass_flow;
+  };
+  return p;
+}
+
+TEST(FeedSection, TwoWayConvergesToTheAnalyticFixedPoint) {
+  int dem_calls = 0, plug_calls = 0;
+  FeedSectionSettings s;
+  s.mode = FeedSectionSettings::Mode::two_way;
+  s.relaxation = 0.5;
+  s.pressure_tolerance = 1e-4;
+  s.mass_flow_tolerance = 1e-4;
+  s.max_iterations = 60;
+  const auto r = run_feed_section(synthetic_dem(&dem_calls), synthetic_plug(&plug_calls), s);
+  const double P_star = (a - b * G0) / (1 - b * G0 / Pm);
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.history.back().back_pressure, P_star, 3e-4 * P_star);
+  EXPECT_NEAR(r.dem.mass_flow, G0 * (1 - P_star / Pm), 3e-4 * G0);
+  EXPECT_EQ(r.iterations, dem_calls);
+  EXPECT_EQ(plug_calls, dem_calls);
+  EXPECT_EQ(static_cast<int>(r.history.size()), r.iterations);
+  EXPECT_EQ(r.history.front().back_pressure, 0.0);
+  EXPECT_TRUE(std::isinf(r.history.front().mass_flow_residual));
+  // Under-relaxed: P_1 = P_0 + omega (P_plug,0 - P_0) = 0.5 (a - b G0).
+  EXPECT_NEAR(r.history[1].back_pressure, 0.5 * (a - b * G0), 1e-9);
+  EXPECT_LE(r.history.back().pressure_residual, 1e-4);
+  std::printf("two-way synthetic: P* = %.6g Pa, reached %.6g Pa in %d DEM runs\n", P_star,
+              r.history.back().back_pressure, r.iterations);
+}
+
+TEST(FeedSection, RefusesCleanlyPastTheIterationLimit) {
+  int dem_calls = 0, plug_calls = 0;
+  FeedSectionSettings s;
+  s.mode = FeedSectionSettings::Mode::two_way;
+  s.pressure_tolerance = 1e-6;
+  s.max_iterations = 3;
+  try {
+    run_feed_section(synthetic_dem(&dem_calls), synthetic_plug(&plug_calls), s);
+    ADD_FAILURE() << "converged in 3";
+  } catch (const IterationLimitError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("max_iterations = 3"), std::string::npos) << m;
+    EXPECT_NE(m.find("pressure residual"), std::string::npos) << m;
+    EXPECT_NE(m.find("mass-flow residual"), std::string::npos) << m;
+    EXPECT_EQ(e.history().size(), 3u);
+  }
+  EXPECT_EQ(dem_calls, 3);
+  // A run without a plug and no fallback position cannot hand over.
+  RunDem no_plug = [](double) {
+    DemOutcome d;
+    d.mass_flow = 0.03;
+    d.bulk_density = 500;
+    return d;
+  };
+  EXPECT_THROW(run_feed_section(no_plug, synthetic_plug(&plug_calls), s), std::runtime_error);
+  // ... with a fallback it hands over there.
+  s.fallback_interface_position = 0.24;
+  s.max_iterations = 1;
+  EXPECT_THROW(run_feed_section(no_plug, synthetic_plug(&plug_calls), s), IterationLimitError);
+  s.relaxation = 0;
+  EXPECT_THROW(run_feed_section(no_plug, synthetic_plug(&plug_calls), s), std::invalid_argument);
+}
+
+TEST(FeedSection, OneWayIsOneDemRunThenThePlug) {
+  int dem_calls = 0, plug_calls = 0;
+  FeedSectionSettings s;  // one_way
+  s.initial_back_pressure = 500;
+  const auto r = run_feed_section(synthetic_dem(&dem_calls), synthetic_plug(&plug_calls), s);
+  EXPECT_EQ(dem_calls, 1);
+  EXPECT_EQ(plug_calls, 1);
+  EXPECT_TRUE(r.converged);
+  ASSERT_TRUE(r.plug.has_value());
+  EXPECT_EQ(r.plug->interface.position, 0.1524);
+  EXPECT_EQ(r.history.front().back_pressure, 500.0);
+  // No plug in the DEM: reported, no hand-off, not an error.
+  RunDem no_plug = [](double) { return DemOutcome{0.03, 500, 0, {}}; };
+  const auto n = run_feed_section(no_plug, synthetic_plug(&plug_calls), s);
+  EXPECT_FALSE(n.plug.has_value());
+  EXPECT_FALSE(n.dem.transition.found);
+}
+
+TEST(CouplingCase, DefaultsSettingsAndBackPressureZone) {
+  TempDir tmp;
+  const Case c = Case::load(tmp.write("c.toml", coupled_case("mode = \"two_way\"\n")));
+  const auto t = transition_criteria(c);
+  EXPECT_DOUBLE_EQ(t.min_packing, 0.58);
+  EXPECT_DOUBLE_EQ(t.min_coordination, 4.5);
+  EXPECT_FALSE(t.min_pressure.has_value());
+  EXPECT_LE(t.sustain_length, 0.0);  // half a lead, applied by the detector
+  const auto s = feed_section_settings(c);
+  EXPECT_EQ(s.mode, FeedSectionSettings::Mode::two_way);
+  EXPECT_DOUBLE_EQ(s.relaxation, 0.5);
+  EXPECT_EQ(s.max_iterations, 10);
+  EXPECT_DOUBLE_EQ(s.initial_back_pressure, 1000.0);
+  const auto bp = back_pressure_params(c);
+  EXPECT_DOUBLE_EQ(bp.x_end, 0.254);
+  EXPECT_DOUBLE_EQ(bp.zone_length, 0.012);  // 4 pellet diameters
+  EXPECT_DOUBLE_EQ(bp.ramp_time, 0.1);
+  // Annulus minus the flight's axial share (normal 5.08 mm -> axial at the mean radius).
+  const double Rb = 0.0254, Rr = Rb - 0.01016, rm = 0.5 * (Rb + Rr), bb = 0.0508 / (2 * M_PI);
+  const double ax = 0.00508 * std::sqrt(rm * rm + bb * bb) / rm;
+  EXPECT_NEAR(bp.area, M_PI * (Rb * Rb - Rr * Rr) * (1 - ax / 0.0508), 1e-15);
+  std::printf("seed channel: A = %.6g m^2 (annulus %.6g m^2), P A at 1 kPa = %.4g N\n", bp.area,
+              M_PI * (Rb * Rb - Rr * Rr), 1000 * bp.area);
+}
+
+TEST(CouplingCase, CrossChecksNameTheKeyAndTheAllowedRange) {
+  const std::string closed = coupled_case();
+  std::string text = closed;
+  text.replace(text.find("type = \"open\""), 13, "type = \"closed\"");
+  expect_refused(text, "[back_pressure]", {"[back_pressure] needs [discharge] type = \"open\""});
+  expect_refused(coupled_case("min_packing = 0.9\n"), "min_packing = 0.9",
+                 {"coupling.min_packing", "[0.3, 0.74]"});
+  expect_refused(coupled_case("min_coordination = 2\n"), "min_coordination = 2",
+                 {"coupling.min_coordination", "[3, 12]"});
+  expect_refused(coupled_case("solids_conveying_length = 0.2\n"), "solids_conveying_length",
+                 {"coupling.solids_conveying_length = 0.2", "(screw.length, 100]"});
+  expect_refused(coupled_case("", "zone_length = 0.001\n"), "zone_length",
+                 {"back_pressure.zone_length = 0.001", "[particles.diameter, screw.length)"});
+  expect_refused(coupled_case("relaxation = 1.5\n"), "relaxation", {"coupling.relaxation"});
+  std::string lead = coupled_case();
+  lead.replace(lead.find("lead = 0.0508\nflight_width"), 13, "lead = 0.0600");
+  expect_refused(lead, "lead = 0.0600", {"plug_geometry.lead = 0.06", "screw.lead"});
+  std::string two = coupled_case("mode = \"two_way\"\n");
+  two.erase(two.find("[back_pressure]"), std::string("[back_pressure]\npressure = 1000.0\n").size());
+  expect_refused(two, "mode = \"two_way\"", {"needs a [back_pressure] section"});
+}
+
+}  // namespace
+}  // namespace fz::coupling
