@@ -16,7 +16,9 @@
 #include "coupling/case/schema.hpp"
 #include "coupling/checkpointing.hpp"
 #include "coupling/output/output_dir.hpp"
+#include "coupling/plot_command.hpp"
 #include "coupling/run_case.hpp"
+#include "coupling/sweep_command.hpp"
 #include "coupling/version.hpp"
 
 #if __has_include("coupling/plug_command.hpp")
@@ -58,6 +60,8 @@ struct CommandArgs {
   std::vector<std::string> rest;  // unparsed arguments (bench)
   std::string from;               // run --from FILE.h5
   std::string resume;             // run --resume DIR
+  std::string dir;                // plot DIR
+  bool no_plot = false;           // sweep --no-plot
 };
 
 struct Command {
@@ -175,6 +179,40 @@ void declare_bench(CLI::App& sub, CommandArgs&) {
 int run_bench(const CommandArgs& a) { return run_bench_command(a.rest); }
 #endif
 
+void declare_sweep(CLI::App& sub, CommandArgs& a) {
+  add_case(sub, a);
+  sub.add_option("--set", a.sets,
+                 "Swept key and its values: section.key=v1,v2,... (repeatable; runs are the "
+                 "product of the swept keys; a single value applies to every run)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=V1,V2,...");
+  sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
+      ->type_name("FILE.h5");
+  sub.add_option("--threads", a.threads, "OpenMP threads per run (0 = the runtime's default)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--out", a.out, "Sweep folder: one run folder per value, sweep.csv, sweep.json")
+      ->required();
+  sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
+  sub.add_flag("--no-plot", a.no_plot, "Do not draw sweep.png");
+}
+int run_sweep_cmd(const CommandArgs& a) {
+  SweepOptions opt;
+  opt.case_file = a.case_file;
+  opt.sets = a.sets;
+  opt.from = a.from;
+  opt.threads = a.threads;
+  opt.out_dir = a.out;
+  opt.force = a.force;
+  opt.plot = !a.no_plot;
+  return run_sweep(opt);
+}
+
+void declare_plot(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("DIR", a.dir, "A run folder (results.h5) or a sweep folder (sweep.json)")
+      ->required();
+}
+int run_plot(const CommandArgs& a) { return run_plot_command(a.dir); }
+
 // The one table of commands, in the order --help lists them.
 std::span<const Command> commands() {
   static const Command table[] = {
@@ -184,6 +222,10 @@ std::span<const Command> commands() {
      declare_check, run_check},
     {"schema", "Write the parameter reference (Markdown) generated from the schema", declare_schema,
      run_schema},
+    {"sweep", "Run a case once per value of one or more keys; tables and the output-speed fit",
+     declare_sweep, run_sweep_cmd},
+    {"plot", "Draw the figures of a run folder (results.h5) or a sweep folder (sweep.json)",
+     declare_plot, run_plot},
 #if FZ_HAVE_PLUG_COMMAND
     {"plug", "Run the plug model alone on a case", declare_plug, run_plug},
 #endif

@@ -1,0 +1,82 @@
+// `feedzone sweep CASE.toml --set key=v1,v2,v3 [--set other=...] [--from PREFILL.h5]
+// [--threads N] --out DIR [--force]`: one run of the case per value (through run_case, each into
+// DIR/<key>=<value>/), resumable (a finished value is skipped, a stopped one with a checkpoint
+// continued), then DIR/sweep.csv and DIR/sweep.json with each run's headline figures, and, when
+// the swept key is the screw speed, the least-squares fit of output against speed (through the
+// origin and with an intercept, with R^2: the slope is the specific output, seed Table 4) and
+// DIR/sweep.png. Layout and keys: docs/results.md.
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "coupling/case/case.hpp"
+#include "coupling/run_case.hpp"
+
+namespace fz::coupling {
+
+// A --set with several values (split at top-level commas: "rpm=10,20" is two, "v=[1,2]" one).
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+struct SweepSpec {
+  std::vector<SweepAxis> axes;     // swept keys, in the order given; runs are their product
+  std::vector<std::string> fixed;  // single-valued --set: "key=value" applied to every run
+};
+
+// Throws InputError naming the argument: no '=', an empty key or value, a key given twice, no
+// key with more than one value, a value given twice for one key.
+SweepSpec parse_sweep_sets(const std::vector<std::string>& sets);
+
+// One run of the sweep: its overrides ("key=value", swept keys only) and its folder name
+// ("<key>=<value>", joined by ',' for several axes; characters other than letters, digits and
+// . _ + - = , become '_').
+struct SweepPoint {
+  std::vector<std::string> overrides;
+  std::vector<std::string> values;  // the swept values, one per axis
+  std::string folder;
+};
+std::vector<SweepPoint> sweep_points(const SweepSpec& spec);  // InputError on a folder clash
+
+// Least-squares line y = slope x (+ intercept). r2 = 1 - SS_res / SS_tot with SS_tot about the
+// mean of y for both fits (so the two are comparable; through the origin it can be negative).
+// Points where x or y is not finite are left out; too few points (1 through the origin, 2 with
+// an intercept, or all x equal) give std::nullopt.
+struct LineFit {
+  double slope = 0;
+  double intercept = 0;  // 0 for the fit through the origin
+  double r2 = 0;         // NaN when every y is equal (SS_tot = 0)
+  std::size_t points = 0;
+};
+std::optional<LineFit> fit_through_origin(std::span<const double> x, std::span<const double> y);
+std::optional<LineFit> fit_with_intercept(std::span<const double> x, std::span<const double> y);
+
+// kinematics.rpm (and plug_operation.screw_speed_rpm): the keys a speed sweep is fitted for.
+bool is_screw_speed_key(std::string_view key);
+
+struct SweepOptions {
+  std::filesystem::path case_file;
+  std::vector<std::string> sets;  // the --set arguments as given
+  std::filesystem::path from;     // --from: every run starts from this checkpoint
+  int threads = 0;
+  std::filesystem::path out_dir;
+  bool force = false;  // run every value again, replacing earlier results
+  bool plot = true;    // write sweep.png through scripts/plot_results.py (a warning when it fails)
+  // Tests only: what runs one case and resumes a stopped one (default run_case, resume_run).
+  std::function<int(const Case&, const RunOptions&)> run;
+  std::function<int(const std::filesystem::path&, RunOptions)> resume;
+};
+
+// Returns 0 when every run finished with 0, else 1 (sweep.csv/json are written either way).
+// Throws InputError for bad arguments and for a case or override that does not validate, before
+// any run starts.
+int run_sweep(const SweepOptions& opt);
+
+}  // namespace fz::coupling

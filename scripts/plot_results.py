@@ -1,0 +1,304 @@
+#!/usr/bin/python3
+"""Figures of a feedzone run or sweep, in the kinds of the seed paper.
+
+usage: scripts/plot_results.py DIR
+
+DIR with results.h5 (a run folder): writes DIR/figures/*.png from whatever of this layout exists
+(see docs/results.md), leaving out quietly what is missing:
+  /time_series          output, pellets in the domain and kinetic energy against time;
+                        solids pulsing (packing per screw turn against time); torque and power
+  /profiles/along_channel   packing, velocities, coordination, pressure along the channel
+  /profiles/across_channel  packing and velocities across the channel (trailing -> pushing flight)
+  /coordination         the normalised coordination-number distribution, start and end (seed Fig 9)
+DIR with sweep.json (a sweep folder): writes DIR/sweep.png, output against the swept value, with
+the fits through the origin and with an intercept when sweep.json has them.
+
+Prints one line "figure: PATH" per figure written (feedzone plot reads them) and what it drew.
+Exit 2 when DIR holds neither results.h5 nor sweep.json.
+Needs matplotlib and h5py (Debian: python3-matplotlib python3-h5py).
+"""
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+try:
+    import h5py  # noqa: E402
+except ImportError:  # a sweep folder needs no h5py
+    h5py = None
+
+DPI = 150
+drawn = []
+
+
+def save(fig, path, what):
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    drawn.append(what)
+    print(f"figure: {path}")
+
+
+def column(group, name):
+    """The dataset `name` of `group` as a numpy array, or None when missing or empty."""
+    if group is None or name not in group:
+        return None
+    data = group[name][()]
+    return data if getattr(data, "size", 0) > 0 else None
+
+
+def unit_of(group, name, fallback=""):
+    try:
+        u = group[name].attrs.get("unit", fallback)
+        return u.decode() if isinstance(u, bytes) else str(u)
+    except Exception:
+        return fallback
+
+
+def label(text, unit):
+    return f"{text} [{unit}]" if unit else text
+
+
+def time_series(f, out):
+    g = f.get("time_series")
+    if g is None:
+        return
+    t = column(g, "time_s")
+    if t is None:
+        return
+    # Output against time (seed Fig 5 kind), with the mean of the second half.
+    flow = column(g, "mass_flow_kg_per_h")
+    if flow is not None and len(flow) == len(t):
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(t, flow, lw=1.2, color="C0", label="mass flow")
+        half = flow[len(flow) // 2:]
+        if len(half) > 1:
+            m = float(half.mean())
+            ax.axhline(m, color="C3", ls="--", lw=1, label=f"mean of the second half: {m:.3g} kg/h")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("mass flow [kg/h]")
+        ax.set_title("Output against time")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        save(fig, os.path.join(out, "mass_flow.png"), "mass flow against time")
+    # Pellets in the domain and kinetic energy.
+    panels = [(n, lab) for n, lab in (("pellets_in_domain", "pellets in the domain"),
+                                      ("kinetic_energy_J", "kinetic energy"))
+              if column(g, n) is not None and len(column(g, n)) == len(t)]
+    if panels:
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels) + 0.6), sharex=True,
+                                 squeeze=False)
+        for ax, (n, lab) in zip(axes[:, 0], panels):
+            ax.plot(t, column(g, n), lw=1.2)
+            ax.set_ylabel(label(lab, unit_of(g, n, "J" if n.endswith("_J") else "")))
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("time [s]")
+        axes[0, 0].set_title("Inventory and kinetic energy")
+        save(fig, os.path.join(out, "inventory.png"), "pellets in the domain / kinetic energy")
+    # Solids pulsing: packing in each screw turn against time.
+    pk = column(g, "packing_by_turn")
+    if pk is not None and pk.ndim == 2 and pk.shape[0] == len(t):
+        fig, ax = plt.subplots(figsize=(7, 4))
+        cmap = plt.get_cmap("viridis")
+        n = pk.shape[1]
+        for k in range(n):
+            ax.plot(t, pk[:, k], lw=1.1, color=cmap(k / max(1, n - 1)), label=f"turn {k + 1}")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("packing fraction [-]")
+        ax.set_title("Solids pulsing: packing per screw turn")
+        ax.grid(alpha=0.3)
+        ax.legend(ncol=min(n, 4), fontsize="small")
+        save(fig, os.path.join(out, "packing_by_turn.png"), "solids pulsing (packing per turn)")
+    # Torque and drive power.
+    panels = [(n, lab, u) for n, lab, u in (("screw_torque_Nm", "screw torque", "N m"),
+                                            ("drive_power_W", "drive power", "W"))
+              if column(g, n) is not None and len(column(g, n)) == len(t)]
+    if panels:
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels) + 0.6), sharex=True,
+                                 squeeze=False)
+        for ax, (n, lab, u) in zip(axes[:, 0], panels):
+            ax.plot(t, column(g, n), lw=1.1, color="C2")
+            ax.set_ylabel(label(lab, unit_of(g, n, u)))
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("time [s]")
+        axes[0, 0].set_title("Screw torque and drive power")
+        save(fig, os.path.join(out, "torque.png"), "screw torque / drive power")
+
+
+def profile_panels(g, x, quantities):
+    """[(title, [(name, legend)], unit)] of the quantities present with len(x)."""
+    panels = []
+    for title, names, unit in quantities:
+        lines = [(n, lab) for n, lab in names
+                 if column(g, n) is not None and len(column(g, n)) == len(x)]
+        if lines:
+            panels.append((title, lines, unit_of(g, lines[0][0], unit)))
+    return panels
+
+
+def draw_profiles(g, x, xlabel, quantities, title, path, what):
+    panels = profile_panels(g, x, quantities)
+    if not panels:
+        return
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.5 * len(panels) + 0.7), sharex=True,
+                             squeeze=False)
+    for ax, (ytitle, lines, unit) in zip(axes[:, 0], panels):
+        for n, lab in lines:
+            ax.plot(x, column(g, n), marker="o", ms=3, lw=1.2, label=lab)
+        ax.set_ylabel(label(ytitle, unit))
+        ax.grid(alpha=0.3)
+        if len(lines) > 1:
+            ax.legend(fontsize="small")
+    axes[-1, 0].set_xlabel(xlabel)
+    axes[0, 0].set_title(title)
+    save(fig, path, what)
+
+
+def profiles(f, out):
+    g = f.get("profiles/along_channel")
+    if g is not None and column(g, "x_LD") is not None:
+        x = column(g, "x_LD")
+        draw_profiles(
+            g, x, "axial position x / D [-]",
+            [("packing fraction", [("packing", "packing")], "-"),
+             ("velocity", [("v_cross_m_s", "cross-channel"), ("v_down_m_s", "down-channel")],
+              "m/s"),
+             ("coordination number", [("coordination", "coordination")], "-"),
+             ("pressure", [("pressure_Pa", "pressure")], "Pa")],
+            "Along the channel", os.path.join(out, "along_channel.png"), "along-channel profiles")
+    g = f.get("profiles/across_channel")
+    if g is not None and column(g, "xi") is not None:
+        x = column(g, "xi")
+        draw_profiles(
+            g, x, "position across the channel ξ [-] (0 trailing flight, 1 pushing flight)",
+            [("packing fraction", [("packing", "packing")], "-"),
+             ("velocity", [("v_down_m_s", "down-channel"), ("v_cross_m_s", "cross-channel")],
+              "m/s")],
+            "Across the channel", os.path.join(out, "across_channel.png"),
+            "across-channel profiles")
+
+
+def coordination(f, out):
+    g = f.get("coordination")
+    c = column(g, "contacts")
+    if c is None:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4))
+    width = 0.4
+    any_drawn = False
+    for k, (n, lab) in enumerate((("frequency_start", "start"), ("frequency_end", "end"))):
+        fr = column(g, n)
+        if fr is None or len(fr) != len(c):
+            continue
+        total = float(fr.sum())
+        if total <= 0:
+            continue
+        ax.bar(c + (k - 0.5) * width, fr / total, width=width, label=lab, alpha=0.85)
+        any_drawn = True
+    if not any_drawn:
+        plt.close(fig)
+        return
+    ax.set_xlabel("contacts per pellet (coordination number) [-]")
+    ax.set_ylabel("fraction of pellets [-]")
+    ax.set_title("Coordination-number distribution")
+    ax.set_xticks(c)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend()
+    save(fig, os.path.join(out, "coordination.png"), "coordination distribution")
+
+
+def plot_run(d):
+    out = os.path.join(d, "figures")
+    os.makedirs(out, exist_ok=True)
+    if h5py is None:
+        sys.exit("plot_results.py: h5py is missing (Debian: python3-h5py)")
+    with h5py.File(os.path.join(d, "results.h5"), "r") as f:
+        time_series(f, out)
+        profiles(f, out)
+        coordination(f, out)
+
+
+def number(v):
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
+
+
+def plot_sweep(d):
+    with open(os.path.join(d, "sweep.json")) as fh:
+        s = json.load(fh)
+    swept = s.get("swept") or []
+    runs = s.get("runs") or []
+    if len(swept) != 1 or not runs:
+        print(f"sweep of {len(swept)} keys: no sweep.png (drawn for one swept key)")
+        return
+    key = swept[0]
+    fit = s.get("fit") or {}
+    yname = fit.get("y") or ("mass_flow_kg_per_h"
+                             if any(r.get("mass_flow_kg_per_h") is not None for r in runs)
+                             else "throughput_kg_per_h")
+    speed = key.endswith("rpm")
+    xs, ys, es = [], [], []
+    for r in runs:
+        x = number(r.get("screw_speed_rpm")) if speed else math.nan
+        if math.isnan(x):
+            x = number(r.get(key))
+        y = number(r.get(yname))
+        if math.isnan(x) or math.isnan(y):
+            continue
+        xs.append(x)
+        ys.append(y)
+        e = number(r.get("mass_flow_std_kg_per_h")) if yname == "mass_flow_kg_per_h" else math.nan
+        es.append(0.0 if math.isnan(e) else e)
+    if not xs:
+        print("sweep: no run with both the swept value and the output: no sweep.png")
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.errorbar(xs, ys, yerr=es if any(es) else None, fmt="o", color="C0", capsize=3,
+                label="runs" + (" (± std)" if any(es) else ""))
+    xmax = max(xs) * 1.05 if max(xs) > 0 else 1.0
+    o = fit.get("through_origin")
+    if o:
+        b = o["slope_kg_per_h_per_rpm"]
+        r2 = o.get("r2")
+        ax.plot([0, xmax], [0, b * xmax], "--", color="C3",
+                label=f"through origin: {b:.4g} kg/h/rpm" + (f", R² = {r2:.4f}" if r2 is not None
+                                                            else ""))
+    w = fit.get("with_intercept")
+    if w:
+        b, a = w["slope_kg_per_h_per_rpm"], w["intercept_kg_per_h"]
+        r2 = w.get("r2")
+        ax.plot([0, xmax], [a, a + b * xmax], ":", color="C2",
+                label=f"with intercept: {b:.4g} kg/h/rpm, {a:+.3g} kg/h"
+                + (f", R² = {r2:.4f}" if r2 is not None else ""))
+    ax.set_xlabel("screw speed [rpm]" if speed else key)
+    ax.set_ylabel(("mass flow" if yname == "mass_flow_kg_per_h" else "throughput") + " [kg/h]")
+    ax.set_title("Output against screw speed" if speed else f"Output against {key}")
+    ax.set_xlim(left=0 if speed else None)
+    ax.set_ylim(bottom=0 if min(ys) >= 0 else None)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    save(fig, os.path.join(d, "sweep.png"), "output against the swept value")
+
+
+def main(argv):
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0 if len(argv) == 2 else 2
+    d = argv[1]
+    if os.path.isfile(os.path.join(d, "results.h5")):
+        plot_run(d)
+    elif os.path.isfile(os.path.join(d, "sweep.json")):
+        plot_sweep(d)
+    else:
+        print(f"{d} holds neither results.h5 (a run) nor sweep.json (a sweep): nothing to plot")
+        return 2
+    print("drew: " + (", ".join(drawn) if drawn else "nothing (no known table in the file)"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
