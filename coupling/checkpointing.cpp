@@ -1,6 +1,7 @@
 // Starting a run from a checkpoint, writing checkpoints during it, and `--resume` (see
 // checkpointing.hpp).
 #include "coupling/checkpointing.hpp"
+#include "coupling/measurements.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -133,6 +134,8 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
       span.started_from = it->second;
     span.restored = opt.resume_file;
     span.restored_time = data.state.time;
+    span.resumed = true;
+    span.resumed_meta = m;
     if (scene.extruder) restore_extruder(*scene.extruder, m, opt.resume_file);
   } else if (!opt.from.empty()) {
     const CheckpointData data = read_or_refuse(opt.from);
@@ -190,6 +193,7 @@ void Checkpointer::at(const dem::System& sys, double ke_max, bool final) {
     meta_.reals["checkpoint_interval_s"] =
         static_cast<double>(interval_steps_) * sys.settings().dt;
     if (scene_.extruder) save_extruder(*scene_.extruder, meta_);
+    if (scene_.measurements) scene_.measurements->save(meta_);
     write_checkpoint(file_, sys.save_state(), meta_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     last_step_ = now;

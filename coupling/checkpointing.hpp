@@ -23,6 +23,8 @@ struct RunSpan {
   std::string started_from;      // the --from file of the run ("" for none), kept on resume
   std::filesystem::path restored;  // the checkpoint restored into the scene now ("" for none)
   double restored_time = 0;        // its simulated time [s]
+  bool resumed = false;            // --resume: resumed_meta is the checkpoint's driver state
+  CheckpointMeta resumed_meta;
 };
 
 // A fresh run covers [0, steps). With opt.from it restores that file into the scene and covers

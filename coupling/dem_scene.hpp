@@ -20,19 +20,22 @@ struct TimeStepInfo {
 };
 
 struct ExtruderScene;  // coupling/extruder_scene.hpp
+class Measurements;    // coupling/measurements.hpp
 
 struct DemScene {
   dem::System system;
   TimeStepInfo time_step;
   std::string law;
   std::shared_ptr<ExtruderScene> extruder{};  // a case with [screw]: its walls, feed, speed
+  std::shared_ptr<Measurements> measurements{};  // the run's observers (set by run_case)
 };
 
 // With [screw] the extruder scene (coupling/extruder_scene.hpp) instead of [insert].
 DemScene build_dem_scene(const Case& c);
 
 // n steps: through the extruder's driver when there is one (screw speed, feed, guard, pre-fill;
-// fewer steps when a pre-fill settles), else System::run.
+// fewer steps when a pre-fill settles), else System::run; the observers around every step when
+// the scene has them.
 void advance(DemScene& scene, std::uint64_t n);
 // A pre-fill that has settled: the run ends here.
 bool finished(const DemScene& scene);

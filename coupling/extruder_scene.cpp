@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "coupling/dem_scene.hpp"
+#include "coupling/measurements.hpp"
 #include "coupling/version.hpp"
 #if __has_include("coupling/output/checkpoint.hpp")
 #include "coupling/output/checkpoint.hpp"
@@ -199,7 +200,7 @@ void build_extruder(const Case& c, DemScene& scene) {
   scene.extruder = std::move(ex);
 }
 
-void ExtruderScene::advance(dem::System& sys, std::uint64_t n) {
+void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) {
   const double dt = sys.settings().dt;
   for (std::uint64_t k = 0; k < n && !finished(); ++k) {
     // A batch goes in before a step, never after one: the state after every step is complete
@@ -215,6 +216,8 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n) {
     rpm_now = stopped ? 0.0 : speed.at(sys.time() + 0.5 * dt - t_start);
     const double omega = screw_omega(rpm_now);
     for (auto w : screw_walls) sys.walls_mut()[w].motion.omega = omega;
+    const double turn = std::abs(omega) * dt;  // exactly what `turned` gains below
+    if (m) m->before_step(sys, turn);
     sys.step();
     ++steps_run;
     double tq = 0;
@@ -223,7 +226,8 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n) {
     torque_sum += tq * dt;
     power_sum += -tq * omega * dt;  // what the drive supplies: the pellets' torque opposes it
     if (omega != 0) rotating_time += dt;
-    turned += std::abs(omega) * dt;
+    turned += turn;
+    if (m) m->after_step(sys, this, turn);
 
     if (steps_run % guard_interval == 0) guard.check(sys);
     if (prefill && stopped && steps_run % settle_interval == 0 &&

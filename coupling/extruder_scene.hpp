@@ -23,6 +23,7 @@
 namespace fz::coupling {
 
 struct DemScene;
+class Measurements;
 
 // Screw speed [1/min] against time [s]: constant, or piecewise linear through (time, rpm) points,
 // held at the end values outside them. Positive conveys towards +x.
@@ -70,7 +71,8 @@ struct ExtruderScene {
   std::uint64_t steps_run = 0;
 
   // n steps (fewer when the pre-fill settles first).
-  void advance(dem::System& sys, std::uint64_t n);
+  // With `m`, the observers run around every step (coupling/measurements.hpp).
+  void advance(dem::System& sys, std::uint64_t n, Measurements* m = nullptr);
   bool finished() const { return prefill && settled; }
   std::string progress() const;  // "rpm 100.0  turns 2.25  fed 1680"
   // The extruder's keys of summary.json.

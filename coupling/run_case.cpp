@@ -9,10 +9,12 @@
 
 #include <fmt/core.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include "coupling/checkpointing.hpp"
 #include "coupling/dem_scene.hpp"
 #include "coupling/extruder_scene.hpp"
+#include "coupling/measurements.hpp"
 #include "coupling/output/checkpoint.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/output/summary.hpp"
@@ -32,6 +34,54 @@ void check_finite(const dem::System& sys) {
           "large for the contacts reached, lower run.dt or run.dt_fraction",
           p.id[k], sys.time(), sys.steps()));
 }
+
+// Progress on stderr: simulated time, percent done, particle-steps/s, ETA, pellets in the domain
+// and the latest output rate; on a terminal one line rewritten in place, otherwise plain lines.
+class Progress {
+ public:
+  Progress(const RunSpan& span, const dem::System& sys)
+      : span_(span), tty_(::isatty(::fileno(stderr)) != 0), t0_(std::chrono::steady_clock::now()),
+        steps0_(sys.steps()), psteps0_(sys.stats().particle_steps) {}
+  void line(const dem::System& sys, double ke, const DemScene& scene) {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    started_ = true;
+    const double total = static_cast<double>(span_.end_step - span_.start_step);
+    const double done = static_cast<double>(sys.steps() - span_.start_step);
+    const double rate = wall > 0 ? static_cast<double>(sys.stats().particle_steps - psteps0_) / wall : 0;
+    const double steps_rate = wall > 0 ? static_cast<double>(sys.steps() - steps0_) / wall : 0;
+    const double eta = steps_rate > 0 ? (total - done) / steps_rate : 0;
+    std::string flow;
+    if (scene.measurements) {
+      const double q = scene.measurements->last_mass_flow_kg_per_h();
+      if (std::isfinite(q)) flow = fmt::format("  output {:.3g} kg/h", q);
+    }
+    const std::string text = fmt::format(
+        "t = {:.4f} s  {:5.1f} %  {:.3g} particle-steps/s  ETA {}  pellets {}  KE {:.3e} J{}{}",
+        sys.time(), total > 0 ? 100 * done / total : 100.0, rate, clock(eta),
+        sys.particles().size(), ke, flow,
+        scene.extruder ? "  " + scene.extruder->progress() : std::string());
+    if (tty_)
+      fmt::print(stderr, "\r{}\x1b[K", text);
+    else
+      fmt::print(stderr, "  {}\n", text);
+    std::fflush(stderr);
+  }
+  ~Progress() {
+    if (tty_ && started_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  static std::string clock(double s) {
+    const auto t = static_cast<long>(std::llround(s));
+    return fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60);
+  }
+  RunSpan span_;
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_;
+  bool started_ = false;
+  std::uint64_t steps0_ = 0, psteps0_ = 0;
+};
 
 Summary ledger(const dem::System& sys) {
   Summary l;
@@ -59,9 +109,19 @@ int run_case(const Case& c, const RunOptions& opt) {
   if (interval == 0) interval = duration / 20;
   const auto steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / scene.time_step.dt));
 
+  // The observers, over the whole span of the run (a resumed run takes back what they had).
+  const double dt = scene.time_step.dt;
+  const double t_begin = sys.time() - static_cast<double>(sys.steps() - span.start_step) * dt;
+  const double t_end = t_begin + static_cast<double>(span.end_step - span.start_step) * dt;
+  scene.measurements = std::make_shared<Measurements>(c, sys, scene.extruder.get(), t_begin, t_end);
+  if (span.resumed) scene.measurements->restore(span.resumed_meta, opt.resume_file);
+
   OutputDir out = opt.resume_file.empty() ? OutputDir(opt.out_dir, opt.force)
                                            : OutputDir(opt.out_dir, opt.force, OutputDir::Resume{});
+  if (!c.flag("output.summary_only"))
+    scene.measurements->set_folder(out.staging(), span.resumed ? sys.steps() : 0);
   Checkpointer checkpoints(c, opt, scene, span, out.path("checkpoint.h5"), out.dir());
+  Progress progress(span, sys);
   try {
     fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
                "steps, {} thread(s)\n",
@@ -89,11 +149,7 @@ int run_case(const Case& c, const RunOptions& opt) {
       }
       const double ke = sys.particles().kinetic_energy();
       ke_max = std::max(ke_max, ke);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fmt::print("  t = {:8.4f} s  step {:>9}  KE {:10.4e} J  contacts {:>7}  {:6.1f} s wall{}\n",
-                 sys.time(), sys.steps(), ke, sys.stats().contacts, wall,
-                 scene.extruder ? "  " + scene.extruder->progress() : std::string());
-      std::fflush(stdout);
+      progress.line(sys, ke, scene);
       checkpoints.at(sys, ke_max, false);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -129,6 +185,8 @@ int run_case(const Case& c, const RunOptions& opt) {
     if (!span.started_from.empty()) s.set("started_from", span.started_from);
     s.set("checkpoint_write_seconds", checkpoints.seconds_writing());
     if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
+    if (!c.flag("output.summary_only"))
+      scene.measurements->finish(sys, scene.extruder.get(), s, out.staging());
     s.write(out.path("summary.json"));
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());

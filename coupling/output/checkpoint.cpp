@@ -228,6 +228,8 @@ void write_file(const fs::path& tmp, const dem::SystemState& st, const Checkpoin
     for (const auto& [k, v] : meta.reals) w.attr(g.get(), k.c_str(), v);
     for (const auto& [k, v] : meta.integers) w.attr(g.get(), k.c_str(), v);
     for (const auto& [k, v] : meta.strings) w.attr(g.get(), k.c_str(), v);
+    const h5::Group arrays = w.group(g.get(), "arrays");
+    for (const auto& [k, v] : meta.arrays) w.vector(arrays.get(), k.c_str(), v, "");
   }
   if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
   if (!f.reset()) w.fail("close failed");
@@ -539,6 +541,19 @@ CheckpointData read_file(const fs::path& file) {
     hsize_t idx = 0;
     if (H5Aiterate2(g.get(), H5_INDEX_NAME, H5_ITER_INC, &idx, read_driver_attr, &d) < 0)
       r.fail(d.error.empty() ? std::string("/driver attributes cannot be read") : d.error);
+    if (H5Lexists(g.get(), "arrays", H5P_DEFAULT) > 0) {
+      const h5::Group a = r.group(g.get(), "arrays", "/driver/arrays");
+      std::vector<std::string> names;
+      hsize_t at = 0;
+      H5Literate(a.get(), H5_INDEX_NAME, H5_ITER_INC, &at,
+                  [](hid_t, const char* name, const H5L_info_t*, void* op) -> herr_t {
+                    static_cast<std::vector<std::string>*>(op)->emplace_back(name);
+                    return 0;
+                  },
+                  &names);
+      for (const auto& n : names)
+        r.dataset(a.get(), n.c_str(), "/driver/arrays/" + n, Reader::kAny, 0, m.arrays[n]);
+    }
   }
   return out;
 }

@@ -11,6 +11,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dem/core/particles.hpp"
 #include "dem/engine/system_state.hpp"
@@ -32,6 +33,8 @@ struct CheckpointMeta {
   std::map<std::string, double> reals;
   std::map<std::string, std::int64_t> integers;
   std::map<std::string, std::string> strings;
+  // Observers' accumulated state (time series so far, profile sums), by name: /driver/arrays.
+  std::map<std::string, std::vector<double>> arrays;
 
   bool operator==(const CheckpointMeta&) const = default;
 };

@@ -122,6 +122,44 @@ void ChannelProfile::allocate() {
 
 void ChannelProfile::reset() { allocate(); }
 
+std::vector<double> ChannelProfile::save_sums() const {
+  std::vector<double> out{static_cast<double>(observations_), s_window_,
+                          static_cast<double>(volume_.size())};
+  auto put = [&out](const std::vector<Real>& v) { out.insert(out.end(), v.begin(), v.end()); };
+  put(solid_);
+  put(centres_);
+  for (int c = 0; c < 6; ++c) {
+    put(sum_v_[c]);
+    put(sum_v2_[c]);
+  }
+  for (const auto& v : sum_scalar_) put(v);
+  put(sum_tensor_);
+  return out;
+}
+
+void ChannelProfile::load_sums(const std::vector<double>& sums) {
+  const std::size_t nb = volume_.size();
+  const std::size_t want = 3 + nb * (2 + 12 + sum_scalar_.size()) + sum_tensor_.size();
+  require(sums.size() == want && sums[2] == static_cast<double>(nb),
+          "saved profile sums do not fit this profile's layout");
+  observations_ = static_cast<std::size_t>(sums[0]);
+  s_window_ = sums[1];
+  std::size_t at = 3;
+  auto take = [&](std::vector<Real>& v) {
+    std::copy(sums.begin() + static_cast<std::ptrdiff_t>(at),
+              sums.begin() + static_cast<std::ptrdiff_t>(at + v.size()), v.begin());
+    at += v.size();
+  };
+  take(solid_);
+  take(centres_);
+  for (int c = 0; c < 6; ++c) {
+    take(sum_v_[c]);
+    take(sum_v2_[c]);
+  }
+  for (auto& v : sum_scalar_) take(v);
+  take(sum_tensor_);
+}
+
 void ChannelProfile::check(const ObservedParticles& p) const {
   const std::size_t n = p.x.size();
   require(p.v.size() == n && p.radius.size() == n, "x, v and radius must have the same size");

@@ -113,6 +113,11 @@ class ChannelProfile {
   void observe(const ObservedParticles& p);
   void reset();  // clears the sums, keeps the layout
 
+  // The accumulated sums as one flat array (for checkpoints) and their exact restoration into a
+  // profile of the same layout and fields; load_sums throws std::invalid_argument otherwise.
+  std::vector<double> save_sums() const;
+  void load_sums(const std::vector<double>& sums);
+
   ProfileData result() const;
 
   std::size_t bins() const { return volume_.size(); }

@@ -205,7 +205,7 @@ TEST(Checkpoint, StoppedAndResumedRunEqualsUninterruptedBitForBit) {
 // it ends as the uninterrupted run, feed count and screw turns included.
 TEST(Checkpoint, ExtruderRunStoppedAndResumedEqualsUninterrupted) {
   TempDir tmp;
-  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "extruder-demo.toml";
+  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
   const std::vector<std::string> sets{"run.duration=0.03", "run.progress_interval=0.01",
                                       "output.checkpoint_interval=0.0117"};
   const Case c = Case::load(case_file, sets);

@@ -1,0 +1,500 @@
+// The run's observers: schedule, time series, profiles, coordination, snapshots, results files.
+#include "coupling/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "coupling/extruder_scene.hpp"
+#include "coupling/output/snapshots.hpp"
+#include "coupling/output/xdmf.hpp"
+#include "dem/observers/contact_fields.hpp"
+
+namespace fz::coupling {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kMaxCoordination = 16;
+
+// The time-series columns, in order: name, unit, doc.
+struct SeriesSpec {
+  const char* name;
+  const char* unit;
+  const char* doc;
+};
+constexpr SeriesSpec kSeries[] = {
+    {"screw_turns", "turns", "screw rotation since the run's start"},
+    {"screw_speed_rpm", "1/min", "screw speed at the observation"},
+    {"pellets_in_domain", "1", "pellets in the domain"},
+    {"kinetic_energy_J", "J", "translational + rotational kinetic energy of all pellets"},
+    {"mass_flow_kg_per_h", "kg/h",
+     "net mass through the flow cross-section since the previous observation, per hour (NaN at "
+     "the first observation)"},
+    {"mass_beyond_section_kg", "kg",
+     "mass downstream of the flow cross-section plus what has left downstream (its increase is "
+     "the net mass that crossed)"},
+    {"screw_torque_Nm", "N m",
+     "x component of the pellets' moment on root and flights, mean over the interval"},
+    {"drive_power_W", "W", "power the drive supplies, mean over the interval"},
+    {"barrel_load_N", "N", "magnitude of the pellets' force on the barrel at the observation"},
+    {"coordination_mean", "1", "mean number of load-bearing contacts per pellet (pellets and walls)"},
+    {"max_overlap_fraction", "1", "largest overlap over the smaller diameter, at the observation"},
+};
+constexpr std::size_t kNSeries = std::size(kSeries);
+std::size_t series_index(const std::string& name) {
+  for (std::size_t k = 0; k < kNSeries; ++k)
+    if (name == kSeries[k].name) return k;
+  throw std::out_of_range("no time series " + name);
+}
+
+const dem::HelicalFlight* find_flight(const dem::System& sys, const ExtruderScene& ex) {
+  for (auto w : ex.screw_walls)
+    if (const auto* f = std::get_if<dem::HelicalFlight>(&sys.walls()[w].shape)) return f;
+  return nullptr;
+}
+
+std::vector<double> sum_vectors(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> r(std::max(a.size(), b.size()), 0.0);
+  for (std::size_t k = 0; k < a.size(); ++k) r[k] += a[k];
+  for (std::size_t k = 0; k < b.size(); ++k) r[k] += b[k];
+  return r;
+}
+
+Table profile_table(const dem::ProfileData& d, const std::string& group, double barrel_diameter,
+                    const std::string& about) {
+  Table t;
+  t.group = group;
+  for (const auto& col : d.columns) {
+    std::vector<std::size_t> shape;
+    if (col.components > 1) shape = {d.bins, static_cast<std::size_t>(col.components)};
+    t.columns.push_back(Column::real(col.name, col.unit, "", col.values, shape));
+  }
+  // Aliases under the names the plots and docs/results.md use.
+  auto alias = [&](const char* from, const char* to, const char* unit, const char* doc) {
+    for (const auto& col : d.columns)
+      if (col.name == from) t.columns.push_back(Column::real(to, unit, doc, col.values));
+  };
+  alias("x_over_D", "x_LD", "1", "axial bin centre in barrel diameters from the drive end");
+  alias("packing_fraction", "packing", "1", "solid volume fraction of the bin");
+  alias("v_screw_down", "v_down_m_s", "m/s", "mean down-channel velocity, screw frame");
+  alias("v_screw_cross", "v_cross_m_s", "m/s",
+        "mean cross-channel velocity, screw frame (positive towards the pushing flank)");
+  alias("pressure", "pressure_Pa", "Pa", "mean contact pressure -tr(sigma)/3 (Love-Weber)");
+  bool has_xi = false;
+  for (const auto& col : d.columns) has_xi |= col.name == "xi_lo";
+  if (has_xi) {
+    const auto& lo = d.column("xi_lo").values;
+    const auto& hi = d.column("xi_hi").values;
+    std::vector<double> xi(lo.size());
+    for (std::size_t k = 0; k < xi.size(); ++k) xi[k] = 0.5 * (lo[k] + hi[k]);
+    t.columns.push_back(Column::real("xi", "1", "bin centre across the channel (0 trailing, 1 pushing flank)", xi));
+  }
+  (void)barrel_diameter;
+  t.text["layout"] = d.layout;
+  t.text["about"] = about;
+  t.reals["observations"] = static_cast<double>(d.observations);
+  return t;
+}
+
+}  // namespace
+
+Measurements::Measurements(const Case& c, const dem::System& sys, const ExtruderScene* ex,
+                           double t_begin, double t_end)
+    : t_begin_(t_begin), t_end_(t_end) {
+  every_rad_ = c.real("output.observe_every_deg") * kPi / 180;
+  interval_s_ = c.real("output.observe_interval_s");
+  window_start_ = t_begin + c.real("output.average_start_fraction") * (t_end - t_begin);
+  snapshot_rad_ = 2 * kPi * c.real("output.snapshot_every_turns");
+  next_snapshot_rad_ = snapshot_rad_;
+  series_.assign(kNSeries, {});
+  coord_window_.assign(kMaxCoordination + 1, 0.0);
+  if (!ex) return;
+
+  screw_walls_ = ex->screw_walls;
+  if (!ex->guarded_walls.empty()) barrel_wall_ = ex->guarded_walls.front();  // the barrel
+  barrel_diameter_ = 2 * ex->barrel_radius;
+  const dem::HelicalFlight* flight = find_flight(sys, *ex);
+  if (!flight) return;
+  // A periodic section's flights overhang the period by a lead at each end: the frame covers the
+  // period itself (the same helix, started one lead later).
+  dem::HelicalFlightParams fp = flight->params();
+  if (ex->periodic) {
+    fp.x0 = 0;
+    fp.x1 = c.real("periodic.length");
+    fp.start_angle += 2 * kPi;
+  }
+  frame_.emplace(fp);
+  const double x_lo = frame_->x0(), x_hi = frame_->x1();
+  const double xf = c.real("output.flow_section_LD") * barrel_diameter_;
+  if (!(xf > x_lo && xf < x_hi))
+    throw InputError({fmt::format(
+        "{}: output.flow_section_LD = {} puts the flow cross-section at x = {:.4g} m, outside the "
+        "screw ({:.4g} .. {:.4g} m); allowed: {:.4g} < flow_section_LD < {:.4g}",
+        c.where("output.flow_section_LD"), c.real("output.flow_section_LD"), xf, x_lo, x_hi,
+        x_lo / barrel_diameter_, x_hi / barrel_diameter_)});
+  flow_.emplace(xf);
+
+  dem::ProfileFields fields;
+  fields.scalar_names = {"coordination"};
+  fields.scalar_units = {"1"};
+  fields.love_weber = true;
+  dem::AlongChannelBins along;
+  along.ds = c.real("output.profile_bin_rad");
+  along_.emplace(*frame_, along, fields);
+  dem::AlongChannelBins turn;
+  turn.ds = 2 * kPi;
+  per_turn_.emplace(*frame_, turn);
+  turns_ = per_turn_->bins();
+
+  dem::AcrossChannelBins across;
+  across.x_position = c.real("output.across_LD") * barrel_diameter_;
+  across.n_w = static_cast<int>(c.integer("output.across_bins"));
+  across.ds = along.ds;
+  const double half = 0.5 * along.ds * frame_->helix_b();
+  if (!(across.x_position - half > frame_->x0() && across.x_position + half < frame_->x1()))
+    throw InputError({fmt::format(
+        "{}: output.across_LD = {} puts the across-channel window at x = {:.4g} m, not inside the "
+        "screw's flights ({:.4g} .. {:.4g} m)",
+        c.where("output.across_LD"), c.real("output.across_LD"), across.x_position, frame_->x0(),
+        frame_->x1())});
+  across_.emplace(*frame_, across, fields);
+}
+
+Measurements::~Measurements() = default;
+
+void Measurements::set_folder(const std::filesystem::path& run_folder, std::uint64_t resumed_step) {
+  snapshots_ = std::make_unique<SnapshotWriter>(run_folder);
+  if (resumed_step > 0) snapshots_->discard_after(resumed_step);
+}
+
+double Measurements::phase(double turned, double idle) const {
+  return turned / every_rad_ + idle / interval_s_;
+}
+
+void Measurements::before_step(dem::System& sys, double turn) {
+  const double dt = sys.settings().dt;
+  const double idle_next = idle_ + (turn == 0 ? dt : 0.0);
+  pending_ = first_ || std::floor(phase(turned_ + turn, idle_next)) > std::floor(phase(turned_, idle_));
+  if (pending_) sys.record_contacts_next_step();
+}
+
+void Measurements::after_step(const dem::System& sys, const ExtruderScene* ex, double turn) {
+  if (turn == 0)
+    idle_ += sys.settings().dt;
+  else
+    turned_ += turn;
+  if (pending_) {
+    observe(sys, ex);
+    pending_ = false;
+    first_ = false;
+  }
+  if (snapshot_rad_ > 0 && turned_ >= next_snapshot_rad_) {
+    snapshot(sys);
+    while (next_snapshot_rad_ <= turned_) next_snapshot_rad_ += snapshot_rad_;
+  }
+}
+
+std::vector<double> Measurements::coordination_per_particle(const dem::System& sys) const {
+  const auto& rec = sys.contact_record();
+  const std::size_t n = sys.particles().size();
+  std::vector<double> z(n, 0.0);
+  if (!rec.valid || rec.step != sys.steps()) return z;
+  const auto c = dem::coordination(n, rec);
+  for (std::size_t i = 0; i < n; ++i) z[i] = c.pairs[i] + c.walls[i];
+  return z;
+}
+
+void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
+  const auto& p = sys.particles();
+  const std::size_t n = p.size();
+  const double t = sys.time();
+  const auto& rec = sys.contact_record();
+  const bool have_contacts = rec.valid && rec.step == sys.steps();
+
+  times_.push_back(t);
+  auto put = [&](const char* name, double v) { series_[series_index(name)].push_back(v); };
+  put("screw_turns", turned_ / (2 * kPi));
+  put("screw_speed_rpm", ex ? ex->rpm_now : 0.0);
+  put("pellets_in_domain", static_cast<double>(n));
+  put("kinetic_energy_J", p.kinetic_energy());
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double flow = nan, beyond = nan;
+  if (flow_) {
+    const auto r = flow_->read(sys);
+    beyond = r.mass_beyond;
+    if (flow_prev_valid_ && t > flow_time_prev_)
+      flow = (r.mass_beyond - flow_mass_prev_) / (t - flow_time_prev_) * 3600;
+    flow_mass_prev_ = r.mass_beyond;
+    flow_time_prev_ = t;
+    flow_prev_valid_ = true;
+    if (t >= window_start_) {
+      if (!window_open_) {
+        window_open_ = true;
+        window_mass0_ = r.mass_beyond;
+        window_time0_ = t;
+      }
+      window_mass1_ = r.mass_beyond;
+      window_time1_ = t;
+    }
+  }
+  put("mass_flow_kg_per_h", flow);
+  put("mass_beyond_section_kg", beyond);
+
+  double torque = 0, power = 0;
+  if (ex && t > time_prev_ && !first_) {
+    torque = (ex->torque_sum - torque_sum_prev_) / (t - time_prev_);
+    power = (ex->power_sum - power_sum_prev_) / (t - time_prev_);
+  } else if (ex) {
+    torque = ex->torque_now;
+  }
+  if (ex) {
+    torque_sum_prev_ = ex->torque_sum;
+    power_sum_prev_ = ex->power_sum;
+  }
+  time_prev_ = t;
+  put("screw_torque_Nm", torque);
+  put("drive_power_W", power);
+  put("barrel_load_N", barrel_wall_ ? sys.walls()[*barrel_wall_].reaction_force.norm() : 0.0);
+
+  std::vector<double> z;
+  std::vector<dem::Mat3> lw;
+  if (have_contacts) {
+    const auto c = dem::coordination(n, rec);
+    z.resize(n);
+    for (std::size_t i = 0; i < n; ++i) z[i] = c.pairs[i] + c.walls[i];
+    const auto dist = dem::coordination_distribution(c, kMaxCoordination, true);
+    if (coord_start_.empty()) coord_start_ = dist;
+    if (t >= window_start_ && !dist.empty()) {
+      coord_window_ = sum_vectors(coord_window_, dist);
+      ++coord_window_n_;
+    }
+    lw = dem::love_weber_moments(n, rec, p.x);
+  } else {
+    z.assign(n, 0.0);
+    lw.assign(n, dem::Mat3::Zero());
+  }
+  double zsum = 0;
+  for (double v : z) zsum += v;
+  put("coordination_mean", n ? zsum / static_cast<double>(n) : 0.0);
+  put("max_overlap_fraction", sys.stats().max_overlap_fraction);
+
+  if (frame_ && ex) {
+    double angle = 0, omega = 0;
+    if (!screw_walls_.empty()) {
+      angle = sys.walls()[screw_walls_.front()].motion.angle;
+      omega = sys.walls()[screw_walls_.front()].motion.omega;
+    }
+    const std::span<const double> zspan(z);
+    const std::span<const double> scalars[] = {zspan};
+    dem::ObservedParticles obs;
+    obs.x = p.x;
+    obs.v = p.v;
+    obs.radius = p.radius;
+    obs.scalars = scalars;
+    obs.love_weber = std::span<const Eigen::Matrix3d>(lw.data(), lw.size());
+    obs.screw_angle = angle;
+    obs.omega = omega;
+    // Solids pulsing: the packing of each turn now.
+    per_turn_->reset();
+    dem::ObservedParticles bare = obs;
+    bare.scalars = {};
+    bare.love_weber = {};
+    per_turn_->observe(bare);
+    const auto d = per_turn_->result();
+    const auto& pk = d.column("packing_fraction").values;
+    for (std::size_t k = 0; k < turns_; ++k) packing_by_turn_.push_back(k < pk.size() ? pk[k] : 0.0);
+    if (t >= window_start_) {
+      along_->observe(obs);
+      across_->observe(obs);
+    }
+  }
+}
+
+void Measurements::snapshot(const dem::System& sys) {
+  if (!snapshots_) return;
+  const auto z = coordination_per_particle(sys);
+  snapshots_->write(sys, z);
+}
+
+double Measurements::last_mass_flow_kg_per_h() const {
+  const auto& f = series_[series_index("mass_flow_kg_per_h")];
+  return f.empty() ? std::numeric_limits<double>::quiet_NaN() : f.back();
+}
+
+const std::vector<double>& Measurements::time_series(const std::string& name) const {
+  if (name == "time_s") return times_;
+  return series_[series_index(name)];
+}
+
+std::vector<Table> Measurements::tables() const {
+  std::vector<Table> out;
+  Table ts;
+  ts.group = "time_series";
+  ts.text["about"] = "one row per observation (docs/results.md)";
+  ts.columns.push_back(Column::real("time_s", "s", "simulated time of the observation", times_));
+  for (std::size_t k = 0; k < kNSeries; ++k)
+    ts.columns.push_back(Column::real(kSeries[k].name, kSeries[k].unit, kSeries[k].doc, series_[k]));
+  if (turns_ > 0)
+    ts.columns.push_back(Column::real(
+        "packing_by_turn", "1",
+        "packing fraction of each turn of the channel (columns: turns from the flight start)",
+        packing_by_turn_, {times_.size(), turns_}));
+  if (flow_) ts.reals["flow_section_x_m"] = flow_->position();
+  out.push_back(std::move(ts));
+
+  if (along_ && along_->observations() > 0)
+    out.push_back(profile_table(along_->result(), "profiles/along_channel", barrel_diameter_,
+                                "averaged over the window; bins of output.profile_bin_rad"));
+  if (across_ && across_->observations() > 0)
+    out.push_back(profile_table(across_->result(), "profiles/across_channel", barrel_diameter_,
+                                "averaged over the window at output.across_LD"));
+
+  if (!coord_start_.empty()) {
+    Table c;
+    c.group = "coordination";
+    std::vector<double> k(kMaxCoordination + 1), end(coord_window_);
+    for (int i = 0; i <= kMaxCoordination; ++i) k[static_cast<std::size_t>(i)] = i;
+    for (auto& v : end) v = coord_window_n_ ? v / static_cast<double>(coord_window_n_) : 0.0;
+    c.columns.push_back(Column::real("contacts", "1",
+                                     "load-bearing contacts per pellet (pellets and walls; the last "
+                                     "entry collects this many or more)",
+                                     k));
+    c.columns.push_back(Column::real("frequency_start", "1",
+                                     "fraction of pellets with that many contacts at the run's "
+                                     "first step",
+                                     coord_start_));
+    c.columns.push_back(Column::real("frequency_end", "1",
+                                     "the same, averaged over the observations of the window",
+                                     end));
+    c.reals["window_observations"] = static_cast<double>(coord_window_n_);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summary& s,
+                          const std::filesystem::path& folder) {
+  (void)ex;
+  if (snapshots_ && (snapshots_->entries().empty() || snapshots_->entries().back().step != sys.steps()))
+    snapshot(sys);
+  write_results(folder / "results.h5", tables());
+  if (snapshots_) write_xdmf(folder / "results.xmf", snapshots_->entries());
+
+  Summary o;
+  o.set("observations", times_.size());
+  o.set("window_start_s", window_start_);
+  o.set("results", "results.h5");
+  if (snapshots_) o.set("snapshots", snapshots_->entries().size());
+  s.set("measurements", o);
+  if (flow_) {
+    const double span = window_time1_ - window_time0_;
+    const double mean = span > 0 ? (window_mass1_ - window_mass0_) / span * 3600 : 0.0;
+    // Spread of the per-interval rates inside the window.
+    const auto& f = series_[series_index("mass_flow_kg_per_h")];
+    double sum = 0, sum2 = 0;
+    std::size_t m = 0;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (times_[k] > window_time0_ && std::isfinite(f[k])) {
+        sum += f[k];
+        sum2 += f[k] * f[k];
+        ++m;
+      }
+    const double sd = m > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1))) : 0.0;
+    s.set("mass_flow_kg_per_h", mean);
+    s.set("mass_flow_std_kg_per_h", sd);
+    s.set("mass_flow_intervals", m);
+    Summary w;
+    w.set("start_s", window_time0_);
+    w.set("end_s", window_time1_);
+    w.set("section_x_m", flow_->position());
+    w.set("section_LD", flow_->position() / barrel_diameter_);
+    s.set("mass_flow_window", w);
+    const double rpm = ex ? ex->rpm_now : 0.0;
+    s.set("specific_output_kg_per_h_per_rpm", rpm != 0 ? mean / std::abs(rpm) : 0.0);
+  }
+  if (along_ && along_->observations() > 0) {
+    const auto d = along_->result();
+    const auto& pk = d.column("packing_fraction").values;
+    const auto& vol = along_->bin_volume();
+    double sv = 0, vv = 0;
+    for (std::size_t k = 0; k < pk.size(); ++k) {
+      sv += pk[k] * vol[k];
+      vv += vol[k];
+    }
+    s.set("packing_fraction_mean", vv > 0 ? sv / vv : 0.0);
+  }
+  if (coord_window_n_ > 0) {
+    double mean = 0;
+    for (std::size_t k = 0; k < coord_window_.size(); ++k)
+      mean += static_cast<double>(k) * coord_window_[k] / static_cast<double>(coord_window_n_);
+    s.set("coordination_mean_window", mean);
+  }
+}
+
+void Measurements::save(CheckpointMeta& m) const {
+  m.reals["obs.turned_rad"] = turned_;
+  m.reals["obs.idle_s"] = idle_;
+  m.reals["obs.next_snapshot_rad"] = next_snapshot_rad_;
+  m.integers["obs.first"] = first_ ? 1 : 0;
+  m.arrays["obs.flow"] = {flow_mass_prev_, flow_time_prev_, flow_prev_valid_ ? 1.0 : 0.0,
+                          window_mass0_,   window_time0_,   window_mass1_,
+                          window_time1_,   window_open_ ? 1.0 : 0.0,
+                          torque_sum_prev_, power_sum_prev_, time_prev_,
+                          static_cast<double>(coord_window_n_)};
+  m.arrays["obs.times"] = times_;
+  for (std::size_t k = 0; k < kNSeries; ++k) m.arrays[std::string("obs.series.") + kSeries[k].name] = series_[k];
+  m.arrays["obs.packing_by_turn"] = packing_by_turn_;
+  m.arrays["obs.coord_start"] = coord_start_;
+  m.arrays["obs.coord_window"] = coord_window_;
+  if (along_) m.arrays["obs.along"] = along_->save_sums();
+  if (across_) m.arrays["obs.across"] = across_->save_sums();
+}
+
+void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path& file) {
+  auto array = [&](const std::string& k) -> const std::vector<double>& {
+    const auto it = m.arrays.find(k);
+    if (it == m.arrays.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
+                                    "older feedzone?)",
+                                    file.string(), k)});
+    return it->second;
+  };
+  auto real = [&](const std::string& k) {
+    const auto it = m.reals.find(k);
+    if (it == m.reals.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
+    return it->second;
+  };
+  turned_ = real("obs.turned_rad");
+  idle_ = real("obs.idle_s");
+  next_snapshot_rad_ = real("obs.next_snapshot_rad");
+  first_ = m.integers.at("obs.first") != 0;
+  const auto& f = array("obs.flow");
+  if (f.size() != 12) throw InputError({fmt::format("{}: observer state obs.flow is damaged", file.string())});
+  flow_mass_prev_ = f[0];
+  flow_time_prev_ = f[1];
+  flow_prev_valid_ = f[2] != 0;
+  window_mass0_ = f[3];
+  window_time0_ = f[4];
+  window_mass1_ = f[5];
+  window_time1_ = f[6];
+  window_open_ = f[7] != 0;
+  torque_sum_prev_ = f[8];
+  power_sum_prev_ = f[9];
+  time_prev_ = f[10];
+  coord_window_n_ = static_cast<std::size_t>(f[11]);
+  times_ = array("obs.times");
+  for (std::size_t k = 0; k < kNSeries; ++k) series_[k] = array(std::string("obs.series.") + kSeries[k].name);
+  packing_by_turn_ = array("obs.packing_by_turn");
+  coord_start_ = array("obs.coord_start");
+  coord_window_ = array("obs.coord_window");
+  if (along_) along_->load_sums(array("obs.along"));
+  if (across_) across_->load_sums(array("obs.across"));
+}
+
+}  // namespace fz::coupling

@@ -1,0 +1,113 @@
+// The run's observers (issue 4): what `feedzone run` measures while a case runs, at its own
+// interval (every output.observe_every_deg of screw rotation, the seed's 90 degrees; every
+// output.observe_interval_s while the screw stands still or in a scene without one), reading the
+// state only:
+//   - time series: pellets in the domain, kinetic energy, output rate through the cross-section
+//     at output.flow_section_LD (net mass crossing it, dem/observers/section_flow.hpp), screw
+//     torque and drive power over the interval, barrel load, mean coordination number, packing
+//     fraction of each turn of the channel (the seed's "solids pulsing"), largest overlap;
+//   - profiles along the channel (bins of output.profile_bin_rad) and across it at
+//     output.across_LD (dem/observers/channel_profile.hpp), averaged over the window (the part of
+//     the run after output.average_start_fraction of its duration): packing, velocities in the
+//     barrel and the screw frame with their fluctuations, coordination, Love–Weber stress;
+//   - the coordination distribution at the run's first step and averaged over the window
+//     (seed Fig 9);
+//   - pellet snapshots every output.snapshot_every_turns (coupling/output/snapshots.hpp).
+// At the end: DIR/results.h5, DIR/results.xmf and the summary keys. The accumulated state goes
+// into every checkpoint (CheckpointMeta::arrays), so a resumed run's results equal an
+// uninterrupted run's. Layout of the files: docs/results.md.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/case/case.hpp"
+#include "coupling/output/checkpoint.hpp"
+#include "coupling/output/results_file.hpp"
+#include "coupling/output/summary.hpp"
+#include "dem/engine/system.hpp"
+#include "dem/observers/channel_profile.hpp"
+#include "dem/observers/helical_coordinates.hpp"
+#include "dem/observers/section_flow.hpp"
+
+namespace fz::coupling {
+
+struct ExtruderScene;
+class SnapshotWriter;
+
+class Measurements {
+ public:
+  // t_begin, t_end: the simulated times the run covers [s]. Throws InputError for an output key
+  // the scene cannot honour (a flow section or an across-channel window outside the screw).
+  Measurements(const Case& c, const dem::System& sys, const ExtruderScene* ex, double t_begin,
+               double t_end);
+  ~Measurements();
+
+  // Call before each step with the screw rotation the step will make (|ω| dt, 0 when standing
+  // still): asks the system to record that step's contacts when the step ends at an observation.
+  void before_step(dem::System& sys, double turn);
+  // Call after each step with the same rotation: observes when due, writes snapshots when due.
+  void after_step(const dem::System& sys, const ExtruderScene* ex, double turn);
+
+  // Snapshots go into this run folder (the staging folder); none are written until it is set.
+  void set_folder(const std::filesystem::path& run_folder, std::uint64_t resumed_step);
+
+  // The latest per-interval output rate [kg/h] (for the progress line); NaN before the second
+  // observation or without a flow section.
+  double last_mass_flow_kg_per_h() const;
+
+  // End of the run: the last snapshot, results.h5, results.xmf, and the summary keys.
+  void finish(const dem::System& sys, const ExtruderScene* ex, Summary& s,
+              const std::filesystem::path& folder);
+
+  // Everything accumulated so far, for checkpoints; restore() takes it back (same case).
+  void save(CheckpointMeta& m) const;
+  void restore(const CheckpointMeta& m, const std::filesystem::path& file);
+
+  // The results.h5 tables (also for tests).
+  std::vector<Table> tables() const;
+  const std::vector<double>& time_series(const std::string& name) const;
+  std::size_t observations() const { return times_.size(); }
+  const dem::ChannelProfile* along() const { return along_ ? &*along_ : nullptr; }
+  const dem::ChannelProfile* across() const { return across_ ? &*across_ : nullptr; }
+
+ private:
+  double phase(double turned, double idle) const;
+  void observe(const dem::System& sys, const ExtruderScene* ex);
+  void snapshot(const dem::System& sys);
+  std::vector<double> coordination_per_particle(const dem::System& sys) const;
+
+  // Settings.
+  double every_rad_ = 0, interval_s_ = 0, window_start_ = 0, snapshot_rad_ = 0;
+  double t_begin_ = 0, t_end_ = 0;
+  double barrel_diameter_ = 0;
+  std::vector<std::size_t> screw_walls_;
+  std::optional<std::size_t> barrel_wall_;
+  // Observers.
+  std::optional<dem::HelicalFrame> frame_;
+  std::optional<dem::SectionFlow> flow_;
+  std::optional<dem::ChannelProfile> along_, across_, per_turn_;
+  // Schedule.
+  double turned_ = 0, idle_ = 0;  // screw rotation [rad] and standing time [s] since the start
+  bool pending_ = false;          // this step ends at an observation
+  bool first_ = true;             // the run's first step is observed (the start state)
+  double next_snapshot_rad_ = 0;
+  // Accumulated.
+  std::vector<double> times_;
+  std::vector<std::vector<double>> series_;  // by kSeries column
+  std::vector<double> packing_by_turn_;      // observations x turns, row-major
+  std::size_t turns_ = 0;
+  double flow_mass_prev_ = 0, flow_time_prev_ = 0;
+  bool flow_prev_valid_ = false;
+  double window_mass0_ = 0, window_time0_ = 0, window_mass1_ = 0, window_time1_ = 0;
+  bool window_open_ = false;
+  double torque_sum_prev_ = 0, power_sum_prev_ = 0, time_prev_ = 0;
+  std::vector<double> coord_start_, coord_window_;
+  std::size_t coord_window_n_ = 0;
+  std::unique_ptr<SnapshotWriter> snapshots_;
+};
+
+}  // namespace fz::coupling
