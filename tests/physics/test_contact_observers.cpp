@@ -60,7 +60,9 @@ TEST(LoveWeber, CompressedCubicLatticeCarriesTheAppliedLoad) {
     EXPECT_NEAR(-sigma(d, d), wall_stress, 1e-9 * wall_stress) << d;
     EXPECT_NEAR(-sigma(d, d), N * N * F / (edge * edge), 1e-9 * wall_stress) << d;
     for (int e = 0; e < 3; ++e) {
-      if (e != d) EXPECT_NEAR(sigma(d, e), 0.0, 1e-12 * wall_stress);
+      if (e != d) {
+        EXPECT_NEAR(sigma(d, e), 0.0, 1e-12 * wall_stress);
+      }
     }
   }
 
