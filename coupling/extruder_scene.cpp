@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "coupling/dem_scene.hpp"
+#include "coupling/feed_section.hpp"
 #include "coupling/measurements.hpp"
 #include "coupling/version.hpp"
 #if __has_include("coupling/output/checkpoint.hpp")
@@ -186,6 +187,18 @@ void build_extruder(const Case& c, DemScene& scene) {
     ex->mean_pellet_mass = rho * std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
   }
 
+  // The back pressure at the open discharge: only a case that declares it pays for it (one force
+  // field, a pass over the pellets per step).
+  if (c.declared("back_pressure")) {
+    try {
+      ex->back_pressure =
+          std::make_shared<dem::BackPressureZone>(back_pressure_params(c), sys.time());
+    } catch (const std::invalid_argument& e) {
+      throw InputError({fmt::format("{}: [back_pressure]: {}", c.where("back_pressure"), e.what())});
+    }
+    sys.add_force_field(dem::as_force_field(ex->back_pressure));
+  }
+
   ex->guard = dem::EscapeGuard(ex->guarded_walls, c.real("screw.escape_tolerance"));
   ex->guard_interval = static_cast<std::uint64_t>(c.integer("screw.guard_interval"));
 
@@ -242,9 +255,16 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) 
   }
 }
 
+void ExtruderScene::restart_back_pressure(double t) {
+  if (back_pressure) *back_pressure = dem::BackPressureZone(back_pressure->params(), t);
+}
+
 std::string ExtruderScene::progress() const {
   std::string s = fmt::format("rpm {:6.1f}  turns {:6.2f}", rpm_now, turned / (2 * std::numbers::pi));
   if (feed) s += fmt::format("  fed {:>6}", feed->inserted());
+  if (back_pressure)
+    s += fmt::format("  P {:.4g} Pa on {}", back_pressure->last().pressure,
+                     back_pressure->last().pellets);
   if (guard.count()) s += fmt::format("  ESCAPED {}", guard.count());
   if (prefill && stopped) s += settled ? "  settled" : "  settling";
   return s;
@@ -282,6 +302,23 @@ void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
   if (periodic) out = static_cast<double>(sys.ledger().period_crossings);
   if (open_discharge || periodic)
     s.set("throughput_kg_per_h", elapsed > 0 ? out * mean_pellet_mass / elapsed * 3600 : 0.0);
+  if (back_pressure) {
+    const auto& bp = back_pressure->params();
+    const auto& last = back_pressure->last();
+    Summary b;
+    b.set("target_pressure_Pa", bp.pressure);
+    b.set("applied_pressure_Pa", last.pressure);
+    b.set("pellets_in_zone", last.pellets);
+    b.set("applied_force_N", last.applied_force);
+    b.set("at_time_s", last.time);
+    b.set("zone_start_m", bp.x_end - bp.zone_length);
+    b.set("zone_end_m", bp.x_end);
+    b.set("area_m2", bp.area);
+    b.set("ramp_time_s", bp.ramp_time);
+    b.set("about", "the zone's last step: P(t) applied, pellets whose centres lie in the zone, "
+                   "the sum of the axial forces on them (-P A when the zone holds a pellet)");
+    s.set("back_pressure", b);
+  }
   if (feed) {
     Summary f;
     f.set("inserted", feed->inserted());

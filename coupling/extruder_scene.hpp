@@ -2,19 +2,23 @@
 // hopper is declared), the rotating screw root and helical flights, the hopper throat walls, the
 // drive-end plate, an open discharge (a sink) or a closed end plate at the screw end, or a
 // periodic section of a whole number of leads instead of both ends; the hopper feed or a channel
-// fill; the screw speed against time; the escape guard; and the seed's pre-fill protocol. Only
+// fill; the screw speed against time; the escape guard; the seed's pre-fill protocol; and, when
+// the case declares [back_pressure], the back-pressure zone at the open discharge
+// (dem/boundaries/back_pressure.hpp) as a force field whose handle the coupling keeps. Only
 // what the case declares is built. The driver (run_case.cpp) steps the system through advance(),
 // which applies the screw speed between steps and runs the feed, the guard and the settling test
 // at their intervals. Conventions: docs/extruder-scene.md.
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "coupling/case/case.hpp"
 #include "coupling/output/summary.hpp"
+#include "dem/boundaries/back_pressure.hpp"
 #include "dem/core/random.hpp"
 #include "dem/engine/system.hpp"
 #include "dem/observers/escape_guard.hpp"
@@ -50,6 +54,13 @@ struct ExtruderScene {
   dem::EscapeGuard guard{{}, 0.5};
   std::uint64_t guard_interval = 1000;
   double mean_pellet_mass = 0;  // [kg]
+
+  // [back_pressure]: the zone the System applies as a force field (shared with it); null when the
+  // case declares none. The two-way coupling calls set_pressure on it between DEM iterations.
+  std::shared_ptr<dem::BackPressureZone> back_pressure;
+  // Restarts the zone's ramp from 0 at time t [s] (the run's start: a run --from a checkpoint
+  // starts its ramp there, not at the time the scene was built).
+  void restart_back_pressure(double t);
 
   // Pre-fill: feed with the screw turning until the feed is done, stop, settle.
   bool prefill = false;
