@@ -4,6 +4,7 @@
 #   SHORT=1   shortened flow times (one to two revolutions; the window is the last 3/4 of each
 #             run), which fit a 2-core session: about 9 s of flow in all instead of the seed's 61 s
 #   THREADS=N OpenMP threads per run (default 1)
+#   RUNS="5 7" only these runs (two invocations with different RUNS share two cores)
 # A run whose folder is complete is skipped; a stopped one (OUTDIR/runK.partial) is resumed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,6 +34,7 @@ else
   window=0.5
 fi
 while read -r run rpm time; do
+  if [ -n "${RUNS:-}" ] && [[ " $RUNS " != *" $run "* ]]; then continue; fi
   dir="$out/run$run"
   if [ -f "$dir/summary.json" ]; then echo "run $run: done ($dir)"; continue; fi
   if [ -d "$dir.partial" ] && [ -f "$dir.partial/checkpoint.h5" ]; then
