@@ -10,8 +10,12 @@ DIR with results.h5 (a run folder): writes DIR/figures/*.png from whatever of th
   /profiles/along_channel   packing, velocities, coordination, pressure along the channel
   /profiles/across_channel  packing and velocities across the channel (trailing -> pushing flight)
   /coordination         the normalised coordination-number distribution, start and end (seed Fig 9)
+  /coupling, /plug      the whole feed section (feed_section.png): packing and coordination along
+                        the DEM part, pressure along the plug part, the transition marked
 DIR with sweep.json (a sweep folder): writes DIR/sweep.png, output against the swept value, with
-the fits through the origin and with an intercept when sweep.json has them.
+the fits through the origin and with an intercept when sweep.json has them; and, when the runs'
+summary.json files carry transition_location_LD (a coupled case), DIR/transition.png: the
+transition location with its uncertainty against the swept value (e.g. back_pressure.pressure).
 
 Prints one line "figure: PATH" per figure written (feedzone plot reads them) and what it drew.
 Exit 2 when DIR holds neither results.h5 nor sweep.json.
@@ -212,6 +216,67 @@ def coordination(f, out):
     save(fig, os.path.join(out, "coordination.png"), "coordination distribution")
 
 
+def attr(group, name):
+    try:
+        v = group.attrs[name]
+        return float(v)
+    except Exception:
+        return math.nan
+
+
+def feed_section(f, out):
+    """The whole feed section: the DEM part (packing, coordination along x) and the plug part
+    (pressure along x), the transition (or the interface) marked."""
+    dem = f.get("coupling/dem_profile")
+    plug = f.get("plug/profile")
+    tr = f.get("coupling/transition")
+    x = column(dem, "x_m")
+    if x is None:
+        return
+    fig, (a1, a3) = plt.subplots(1, 2, figsize=(11, 4.5), gridspec_kw={"width_ratios": [3, 2]},
+                                 sharex=False)
+    a1.plot(x, column(dem, "packing"), "-", color="C0", label="packing fraction")
+    a1.set_xlabel("x [m] (drive end at 0)")
+    a1.set_ylabel("packing fraction [-]", color="C0")
+    a2 = a1.twinx()
+    z = column(dem, "coordination")
+    if z is not None:
+        a2.plot(x, z, "-", color="C1", label="coordination")
+    a2.set_ylabel("mean coordination [-]", color="C1")
+    a1.set_title("DEM part (window means)")
+    found = tr is not None and attr(tr, "found") == 1.0
+    xt = attr(tr, "x_m") if found else math.nan
+    ut = attr(tr, "uncertainty_m") if found else math.nan
+    x_if = math.nan
+    if plug is not None:
+        x_if = attr(plug, "section_start_m")
+    for ax in (a1, a3):
+        if found:
+            ax.axvline(xt, color="C3", lw=1.5)
+            if ut > 0:
+                ax.axvspan(xt - ut, xt + ut, color="C3", alpha=0.15)
+        elif not math.isnan(x_if):
+            ax.axvline(x_if, color="C3", lw=1.0, ls="--")
+    txt = tr.attrs.get("describe", "") if tr is not None else ""
+    if isinstance(txt, bytes):
+        txt = txt.decode()
+    a1.grid(alpha=0.3)
+    if plug is not None and column(plug, "position_m") is not None:
+        px = column(plug, "position_m")
+        a3.semilogy(px, column(plug, "pressure_Pa"), "-", color="C2", label="plug pressure")
+        a3.set_xlabel("x [m]")
+        a3.set_ylabel("pressure [Pa]")
+        a3.set_title("plug part (Darnell–Mol, the DEM's G)")
+        a3.grid(alpha=0.3, which="both")
+        a3.set_xlim(min(px.min(), x.min()), px.max())
+    else:
+        a3.text(0.5, 0.5, "no plug section\n(no hand-off)", ha="center", va="center",
+                transform=a3.transAxes)
+        a3.set_axis_off()
+    fig.suptitle(("transition: " + txt) if txt else "feed section", fontsize="small")
+    save(fig, os.path.join(out, "feed_section.png"), "whole feed section")
+
+
 def plot_run(d):
     out = os.path.join(d, "figures")
     os.makedirs(out, exist_ok=True)
@@ -221,6 +286,7 @@ def plot_run(d):
         time_series(f, out)
         profiles(f, out)
         coordination(f, out)
+        feed_section(f, out)
 
 
 def number(v):
@@ -284,6 +350,54 @@ def plot_sweep(d):
     save(fig, os.path.join(d, "sweep.png"), "output against the swept value")
 
 
+def plot_transition_study(d, s):
+    """Transition location (L/D, with its uncertainty) against the one swept key, from each
+    run folder's summary.json."""
+    swept = s.get("swept") or []
+    if len(swept) != 1:
+        return
+    key = swept[0]
+    xs, ys, es, none_x = [], [], [], []
+    for r in s.get("runs") or []:
+        folder = r.get("folder")
+        if not folder:
+            continue
+        path = folder if os.path.isabs(folder) else os.path.join(d, folder)
+        try:
+            with open(os.path.join(path, "summary.json")) as fh:
+                run = json.load(fh)
+        except (OSError, ValueError):
+            continue
+        if "transition_location_LD" not in run:
+            continue
+        x = number(r.get(key))
+        if math.isnan(x):
+            continue
+        y = number(run.get("transition_location_LD"))
+        if math.isnan(y):
+            none_x.append(x)
+            continue
+        xs.append(x)
+        ys.append(y)
+        e = number(run.get("transition_uncertainty_LD"))
+        es.append(0.0 if math.isnan(e) else e)
+    if not xs and not none_x:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    if xs:
+        ax.errorbar(xs, ys, yerr=es, fmt="o", color="C3", capsize=3, label="transition ± u")
+    if none_x:
+        top = max(ys) if ys else 0
+        ax.plot(none_x, [top] * len(none_x), "v", color="0.5",
+                label="none inside the DEM domain")
+    ax.set_xlabel(key)
+    ax.set_ylabel("transition location [L/D]")
+    ax.set_title("Transition location against " + key)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    save(fig, os.path.join(d, "transition.png"), "transition location against the swept value")
+
+
 def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         print(__doc__)
@@ -293,6 +407,8 @@ def main(argv):
         plot_run(d)
     elif os.path.isfile(os.path.join(d, "sweep.json")):
         plot_sweep(d)
+        with open(os.path.join(d, "sweep.json")) as fh:
+            plot_transition_study(d, json.load(fh))
     else:
         print(f"{d} holds neither results.h5 (a run) nor sweep.json (a sweep): nothing to plot")
         return 2
