@@ -323,6 +323,9 @@ void report_coupling(const Case& c, const CouplingSetup& k, const std::vector<De
   const DemRecord& last = runs.back();
   const TransitionResult& t = last.outcome.transition;
   const bool two_way = k.settings.mode == FeedSectionSettings::Mode::two_way;
+  // The observers' mean over the whole averaging window stays beside the value handed over.
+  if (s.contains("mass_flow_kg_per_h") && s.json()["mass_flow_kg_per_h"].is_number())
+    s.set("mass_flow_averaging_window_kg_per_h", s.json()["mass_flow_kg_per_h"].get<double>());
   s.set("mass_flow_kg_per_h", last.outcome.mass_flow * 3600);
   s.set("transition_location_LD", t.found ? t.x_over_d : kNaN);
   s.set("transition_uncertainty_LD", t.found ? t.uncertainty_x_over_d : kNaN);
