@@ -25,9 +25,6 @@ namespace fz::coupling {
 namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
 
-namespace {
-
-// Splits at commas outside brackets and quotes: "10,20" -> {10, 20}; "[1,2],[3,4]" -> two.
 std::vector<std::string> split_values(const std::string& s) {
   std::vector<std::string> out;
   std::string cur;
@@ -76,6 +73,27 @@ std::optional<double> parse_real(const std::string& s) {
   return v;
 }
 
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+void write_text_file(const fs::path& file, const std::string& text) {
+  fs::path tmp = file;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+  }
+  commit_file(tmp, file);
+}
+
+namespace {
+
 // summary.json of a finished run, or null.
 ojson read_json(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -111,13 +129,6 @@ const std::vector<std::string>& figure_keys() {
   return keys;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::string csv_value(const ojson& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return csv_field(v.get<std::string>());
@@ -128,32 +139,18 @@ std::string csv_value(const ojson& v) {
   return csv_field(v.dump());
 }
 
-void write_text(const fs::path& file, const std::string& text) {
-  fs::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-  }
-  commit_file(tmp, file);
-}
-
 ojson real_or_null(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
 
-enum class Plan { skip, resume, fresh };
-
+// A sweep point and where its run stands.
 struct PointState {
   SweepPoint point;
-  Case c;
   fs::path dir;
-  Plan plan = Plan::fresh;
-  bool force = false;  // this run replaces what is in its folder
-  std::string status = "pending";
-  ojson exit_code = nullptr;
-  std::string error;
+  BatchState st;
 };
+
+ojson exit_code_json(const BatchState& st) {
+  return st.exit_code ? ojson(*st.exit_code) : ojson(nullptr);
+}
 
 }  // namespace
 
@@ -312,16 +309,16 @@ ojson write_tables(const SweepOptions& opt, const SweepSpec& spec,
       const auto num = parse_real(v);
       r[spec.axes[a].key] = num ? ojson(*num) : ojson(v);
     }
-    r["status"] = p.status;
-    r["exit_code"] = p.exit_code;
-    if (!p.error.empty()) r["error"] = p.error;
+    r["status"] = p.st.status;
+    r["exit_code"] = exit_code_json(p.st);
+    if (!p.st.error.empty()) r["error"] = p.st.error;
     const ojson summary = read_json(p.dir / "summary.json");
     for (const auto& k : figure_keys())
       r[k] = summary.is_null() ? ojson(nullptr) : number_at(summary, k);
     csv += csv_field(p.point.folder);
     for (std::size_t a = 0; a < spec.axes.size(); ++a) add(csv_field(p.point.values[a]));
-    add(csv_field(p.status));
-    add(csv_value(p.exit_code));
+    add(csv_field(p.st.status));
+    add(csv_value(exit_code_json(p.st)));
     for (const auto& k : figure_keys()) add(csv_value(r[k]));
     csv += "\n";
     // The speed: what the run reports, else the swept value itself.
@@ -360,8 +357,8 @@ ojson write_tables(const SweepOptions& opt, const SweepSpec& spec,
     fit["with_intercept"] = fit_json(fit_with_intercept(speed, y), true);
   }
   j["fit"] = fit;
-  write_text(opt.out_dir / "sweep.csv", csv);
-  write_text(opt.out_dir / "sweep.json", j.dump(2) + "\n");
+  write_text_file(opt.out_dir / "sweep.csv", csv);
+  write_text_file(opt.out_dir / "sweep.json", j.dump(2) + "\n");
   return j;
 }
 
@@ -375,94 +372,95 @@ std::string case_hash_of_summary(const fs::path& file) {
 
 }  // namespace
 
-int run_sweep(const SweepOptions& opt) {
-  if (opt.case_file.empty()) throw InputError({"sweep needs a CASE file"});
-  if (opt.out_dir.empty())
-    throw InputError({"sweep needs --out DIR: the folder that will hold one run folder per value"});
-  const SweepSpec spec = parse_sweep_sets(opt.sets);
-  const std::vector<SweepPoint> points = sweep_points(spec);
-  const auto run = opt.run ? opt.run : std::function<int(const Case&, const RunOptions&)>(run_case);
-  const auto resume =
-      opt.resume ? opt.resume : std::function<int(const fs::path&, RunOptions)>(resume_run);
-
-  // Every case validates, and every folder is in a state we can act on, before the first run.
-  std::vector<PointState> pts;
+Batch::Batch(BatchOptions opt, std::vector<BatchJob> jobs)
+    : opt_(std::move(opt)), jobs_(std::move(jobs)) {
+  if (!opt_.run) opt_.run = run_case;
+  if (!opt_.resume) opt_.resume = resume_run;
   std::vector<std::string> errors;
-  for (const auto& p : points) {
-    std::vector<std::string> overrides = spec.fixed;
-    overrides.insert(overrides.end(), p.overrides.begin(), p.overrides.end());
+  std::set<std::string> folders;
+  for (const auto& job : jobs_) {
+    if (!folders.insert(job.folder).second)
+      errors.push_back(fmt::format("{}: two runs share the folder {}", opt_.name, job.folder));
+    Plan plan = Plan::fresh;
+    bool force = false;
     try {
-      Case c = Case::load(opt.case_file, overrides);
-      PointState st{p, std::move(c), opt.out_dir / p.folder, Plan::fresh, false, "pending", nullptr,
-                    {}};
-      const fs::path summary = st.dir / "summary.json";
-      const fs::path ckpt = staging_path(st.dir) / "checkpoint.h5";
+      Case c = Case::load(opt_.case_file, job.overrides);
+      const fs::path dir = opt_.out_dir / job.folder;
+      const fs::path summary = dir / "summary.json";
+      const fs::path ckpt = staging_path(dir) / "checkpoint.h5";
       std::error_code ec;
-      if (opt.force) {
-        st.force = true;
+      if (opt_.force) {
+        force = true;
       } else if (fs::is_regular_file(summary, ec)) {
-        st.plan = Plan::skip;
+        plan = Plan::keep;
         const std::string h = case_hash_of_summary(summary);
-        if (h != st.c.hash())
+        if (h != c.hash())
           errors.push_back(fmt::format(
-              "{} holds a run of another case (hash {}, this sweep's is {}): give another --out, "
+              "{} holds a run of another case (hash {}, this {}'s is {}): give another --out, "
               "or --force to run it again",
-              st.dir.string(), h.empty() ? "unknown" : h, st.c.hash()));
+              dir.string(), h.empty() ? "unknown" : h, opt_.name, c.hash()));
       } else if (fs::is_regular_file(ckpt, ec)) {
-        st.plan = Plan::resume;
+        plan = Plan::resume;
         try {
           const std::string h = read_checkpoint(ckpt).meta.case_hash;
-          if (h != st.c.hash())
+          if (h != c.hash())
             errors.push_back(fmt::format(
-                "{} is a stopped run of another case (hash {}, this sweep's is {}): give another "
+                "{} is a stopped run of another case (hash {}, this {}'s is {}): give another "
                 "--out, or --force to run it again",
-                ckpt.string(), h, st.c.hash()));
+                ckpt.string(), h, opt_.name, c.hash()));
         } catch (const std::exception& e) {
           errors.push_back(fmt::format("{} (use --force to run it again)", e.what()));
         }
-      } else if (fs::exists(staging_path(st.dir), ec)) {
-        st.force = true;  // a staging folder without a checkpoint: nothing to continue from
+      } else if (fs::exists(staging_path(dir), ec)) {
+        force = true;  // a staging folder without a checkpoint: nothing to continue from
       } else {
         try {
-          OutputDir::check(st.dir, false);
+          OutputDir::check(dir, false);
         } catch (const InputError& e) {
           for (const auto& line : e.errors()) errors.push_back(line);
         }
       }
-      pts.push_back(std::move(st));
+      cases_.push_back(std::move(c));
     } catch (const InputError& e) {
-      for (const auto& line : e.errors())
-        errors.push_back(fmt::format("{}: {}", fmt::join(p.overrides, " "), line));
+      for (const auto& line : e.errors()) errors.push_back(fmt::format("{}: {}", job.label, line));
     }
+    plans_.push_back(plan);
+    force_.push_back(force);
   }
   if (!errors.empty()) throw InputError(errors);
+  states_.resize(jobs_.size());
+}
 
-  fs::create_directories(opt.out_dir);
+bool Batch::run_all(const std::function<void()>& after_each) {
+  fs::create_directories(opt_.out_dir);
   bool all_ok = true;
-  write_tables(opt, spec, pts);
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    PointState& st = pts[k];
-    const std::string head = fmt::format("sweep [{}/{}] {}", k + 1, pts.size(), st.point.folder);
+  for (std::size_t k = 0; k < jobs_.size(); ++k) {
+    BatchState& st = states_[k];
+    const fs::path d = dir(k);
+    const std::string head =
+        fmt::format("{} [{}/{}] {}", opt_.name, k + 1, jobs_.size(), jobs_[k].folder);
     RunOptions ro;
-    ro.threads = opt.threads;
+    ro.threads = jobs_[k].threads;
     try {
-      if (st.plan == Plan::skip) {
+      if (plans_[k] == Plan::keep) {
         std::cout << head << ": finished earlier, kept\n";
         st.status = "earlier";
+        if (after_each) after_each();
         continue;
       }
-      if (st.plan == Plan::resume) {
-        std::cout << head << ": resuming from " << (staging_path(st.dir) / "checkpoint.h5").string()
+      if (plans_[k] == Plan::resume) {
+        std::cout << head << ": resuming from " << (staging_path(d) / "checkpoint.h5").string()
                   << "\n";
-        st.exit_code = resume(st.dir, ro);
+        st.exit_code = opt_.resume(d, ro);
         st.status = "resumed";
       } else {
-        std::cout << head << (st.force && !opt.force ? ": starting again (no checkpoint)\n" : "\n");
-        ro.out_dir = st.dir;
-        ro.force = st.force;
-        ro.case_path = opt.case_file.string();
-        ro.from = opt.from;
-        st.exit_code = run(st.c, ro);
+        std::cout << head
+                  << (force_[k] && !opt_.force ? ": starting again (no checkpoint)\n" : "\n");
+        ro.out_dir = d;
+        ro.force = force_[k];
+        ro.case_path = opt_.case_file.string();
+        ro.from = opt_.from;
+        st.exit_code = opt_.run(cases_[k], ro);
         st.status = "ran";
       }
       std::cout.flush();
@@ -473,8 +471,48 @@ int run_sweep(const SweepOptions& opt) {
       all_ok = false;
       std::cerr << "feedzone: " << head << " failed: " << e.what() << "\n";
     }
-    write_tables(opt, spec, pts);
+    if (after_each) after_each();
   }
+  return all_ok;
+}
+
+double summary_number(const fs::path& summary_json, const std::string& dotted_key) {
+  const ojson v = number_at(read_json(summary_json), dotted_key);
+  return v.is_number() ? v.get<double>() : std::nan("");
+}
+
+int run_sweep(const SweepOptions& opt) {
+  if (opt.case_file.empty()) throw InputError({"sweep needs a CASE file"});
+  if (opt.out_dir.empty())
+    throw InputError({"sweep needs --out DIR: the folder that will hold one run folder per value"});
+  const SweepSpec spec = parse_sweep_sets(opt.sets);
+  const std::vector<SweepPoint> points = sweep_points(spec);
+  // Every case validates, and every folder is in a state we can act on, before the first run.
+  std::vector<BatchJob> jobs;
+  for (const auto& p : points) {
+    BatchJob job{p.folder, fmt::format("{}", fmt::join(p.overrides, " ")), spec.fixed,
+                 opt.threads};
+    job.overrides.insert(job.overrides.end(), p.overrides.begin(), p.overrides.end());
+    jobs.push_back(std::move(job));
+  }
+  BatchOptions bo;
+  bo.name = "sweep";
+  bo.case_file = opt.case_file;
+  bo.from = opt.from;
+  bo.out_dir = opt.out_dir;
+  bo.force = opt.force;
+  bo.run = opt.run;
+  bo.resume = opt.resume;
+  Batch batch(std::move(bo), std::move(jobs));
+
+  std::vector<PointState> pts;
+  for (std::size_t k = 0; k < points.size(); ++k) pts.push_back({points[k], batch.dir(k), {}});
+  fs::create_directories(opt.out_dir);
+  write_tables(opt, spec, pts);
+  const bool all_ok = batch.run_all([&] {
+    for (std::size_t k = 0; k < pts.size(); ++k) pts[k].st = batch.state(k);
+    write_tables(opt, spec, pts);
+  });
   const ojson j = write_tables(opt, spec, pts);
   std::cout << "sweep: " << (opt.out_dir / "sweep.csv").string() << ", "
             << (opt.out_dir / "sweep.json").string() << "\n";

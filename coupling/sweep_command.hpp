@@ -61,6 +61,77 @@ std::optional<LineFit> fit_with_intercept(std::span<const double> x, std::span<c
 // kinematics.rpm (and plug_operation.screw_speed_rpm): the keys a speed sweep is fitted for.
 bool is_screw_speed_key(std::string_view key);
 
+// --- The machinery `feedzone sweep` and `feedzone study` share --------------------------------
+// A batch is a list of runs of one case file, each with its own overrides and thread count, each
+// into OUT/<folder>/ through run_case. Resumable: a folder holding summary.json of the same case
+// hash is kept, a stopped run with OUT/<folder>.partial/checkpoint.h5 is continued, a .partial
+// folder without a checkpoint is started again; force runs every job again.
+
+// Splits at commas outside brackets and quotes: "10,20" -> {10, 20}; "[1,2],[3,4]" -> two; each
+// value trimmed of blanks.
+std::vector<std::string> split_values(const std::string& s);
+// "<key>=<value>" with characters other than letters, digits and . _ + - = , replaced by '_'.
+std::string folder_part(const std::string& key, const std::string& value);
+// The whole string as a finite real, or std::nullopt.
+std::optional<double> parse_real(const std::string& s);
+// CSV quoting of one field (only when it holds a comma, quote or newline).
+std::string csv_field(const std::string& s);
+// Writes text to file atomically (file.tmp, then renamed over file).
+void write_text_file(const std::filesystem::path& file, const std::string& text);
+
+struct BatchJob {
+  std::string folder;                  // under the batch folder
+  std::string label;                   // names the job in errors ("kinematics.rpm=10")
+  std::vector<std::string> overrides;  // every override of this run, "key=value"
+  int threads = 0;                     // OpenMP threads of this run (0 = the runtime's default)
+};
+
+struct BatchState {
+  std::string status = "pending";  // ran, resumed, earlier (kept from before), failed, pending
+  std::optional<int> exit_code;
+  std::string error;  // failed runs: what went wrong
+};
+
+struct BatchOptions {
+  std::string name = "sweep";  // the command, in messages
+  std::filesystem::path case_file;
+  std::filesystem::path from;  // every fresh run starts from this checkpoint
+  std::filesystem::path out_dir;
+  bool force = false;
+  // What runs one case and resumes a stopped one (empty: run_case, resume_run).
+  std::function<int(const Case&, const RunOptions&)> run;
+  std::function<int(const std::filesystem::path&, RunOptions)> resume;
+};
+
+class Batch {
+ public:
+  // Loads every job's case and checks every folder before anything runs; throws one InputError
+  // listing every problem (case errors prefixed by the job's label).
+  Batch(BatchOptions opt, std::vector<BatchJob> jobs);
+  std::size_t size() const { return jobs_.size(); }
+  const BatchJob& job(std::size_t k) const { return jobs_[k]; }
+  const Case& case_of(std::size_t k) const { return cases_[k]; }
+  const BatchState& state(std::size_t k) const { return states_[k]; }
+  std::filesystem::path dir(std::size_t k) const { return opt_.out_dir / jobs_[k].folder; }
+  // Runs, resumes or keeps each job in turn, calling after_each() after each (to rewrite the
+  // tables). A run that throws is recorded as failed and the others still run. Returns true when
+  // every job finished with exit code 0.
+  bool run_all(const std::function<void()>& after_each);
+
+ private:
+  enum class Plan { keep, resume, fresh };
+  BatchOptions opt_;
+  std::vector<BatchJob> jobs_;
+  std::vector<Case> cases_;
+  std::vector<Plan> plans_;
+  std::vector<bool> force_;  // this job replaces what is in its folder
+  std::vector<BatchState> states_;
+};
+
+// The number at a dotted key ("screw_torque.mean_Nm") of a JSON file such as a run's
+// summary.json; NaN when the file, the key or a number there is missing.
+double summary_number(const std::filesystem::path& summary_json, const std::string& dotted_key);
+
 struct SweepOptions {
   std::filesystem::path case_file;
   std::vector<std::string> sets;  // the --set arguments as given
