@@ -18,6 +18,7 @@
 #include "coupling/output/output_dir.hpp"
 #include "coupling/plot_command.hpp"
 #include "coupling/run_case.hpp"
+#include "coupling/study_command.hpp"
 #include "coupling/sweep_command.hpp"
 #include "coupling/version.hpp"
 
@@ -61,7 +62,9 @@ struct CommandArgs {
   std::string from;               // run --from FILE.h5
   std::string resume;             // run --resume DIR
   std::string dir;                // plot DIR
-  bool no_plot = false;           // sweep --no-plot
+  bool no_plot = false;           // sweep, study --no-plot
+  std::vector<std::string> knobs;       // study --knob KEY=v1,v2,...
+  std::vector<std::string> references;  // study --reference KEY=v
 };
 
 struct Command {
@@ -207,6 +210,48 @@ int run_sweep_cmd(const CommandArgs& a) {
   return run_sweep(opt);
 }
 
+void declare_study(CLI::App& sub, CommandArgs& a) {
+  add_case(sub, a);
+  sub.add_option("--knob", a.knobs,
+                 "A knob and its values, varied alone around the case: KEY=v1,v2,... with KEY a "
+                 "case key or stiffness_scale, turns, threads (repeatable; the first value is the "
+                 "reference)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=V1,V2,...")
+      ->required();
+  sub.add_option("--reference", a.references,
+                 "The knob's reference value, if not its first: KEY=v (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=V");
+  sub.add_option("--set", a.sets, "Override a key in every run: section.key=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
+      ->type_name("FILE.h5");
+  sub.add_option("--threads", a.threads,
+                 "OpenMP threads per run, but for the threads knob (0 = the runtime's default)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--out", a.out,
+                 "Study folder: one run folder per distinct run, study.csv, study.json, study.md, "
+                 "pareto.png")
+      ->required();
+  sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
+  sub.add_flag("--no-plot", a.no_plot, "Do not draw pareto.png");
+}
+int run_study_cmd(const CommandArgs& a) {
+  StudyOptions opt;
+  opt.case_file = a.case_file;
+  opt.knobs = a.knobs;
+  opt.references = a.references;
+  opt.sets = a.sets;
+  opt.from = a.from;
+  opt.threads = a.threads;
+  opt.out_dir = a.out;
+  opt.force = a.force;
+  opt.plot = !a.no_plot;
+  return run_study(opt);
+}
+
 void declare_plot(CLI::App& sub, CommandArgs& a) {
   sub.add_option("DIR", a.dir, "A run folder (results.h5) or a sweep folder (sweep.json)")
       ->required();
@@ -224,6 +269,8 @@ std::span<const Command> commands() {
      run_schema},
     {"sweep", "Run a case once per value of one or more keys; tables and the output-speed fit",
      declare_sweep, run_sweep_cmd},
+    {"study", "Measure speed against accuracy: vary each knob alone, compare with its reference",
+     declare_study, run_study_cmd},
     {"plot", "Draw the figures of a run folder (results.h5) or a sweep folder (sweep.json)",
      declare_plot, run_plot},
 #if FZ_HAVE_PLUG_COMMAND
