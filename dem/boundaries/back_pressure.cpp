@@ -3,6 +3,7 @@
 #include "dem/boundaries/back_pressure.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -61,18 +62,21 @@ void BackPressureZone::apply(Particles& p, Real time) {
   const bool by_area = params_.share == BackPressureParams::Share::projected_area;
   // Pass 1: who is in the zone, and the sum of their weights.
   std::size_t n = 0;
-  Real weight_sum = 0;
+  Real weight_sum = 0, r2_sum = 0;
   const std::size_t count = p.size();
   for (std::size_t i = 0; i < count; ++i) {
     const Real x = p.x[i].x();
     if (x < x_lo || x > x_hi) continue;
     ++n;
+    r2_sum += p.radius[i] * p.radius[i];
     weight_sum += by_area ? p.radius[i] * p.radius[i] : 1;
   }
   const Real pressure = pressure_at(time);
-  last_ = {time, pressure, n, 0};
+  constexpr Real kHexDiscs = 0.9068996821171089;  // pi / (2 sqrt 3)
+  const Real coverage = std::min<Real>(1, std::numbers::pi * r2_sum / (kHexDiscs * params_.area));
+  last_ = {time, pressure, n, 0, coverage};
   if (n == 0 || pressure == 0) return;
-  const Real total = -pressure * params_.area;  // [N], along -x
+  const Real total = -pressure * params_.area * coverage;  // [N], along -x
   // Pass 2: the shares. Accumulate what was applied to report the exact sum.
   Real applied = 0;
   for (std::size_t i = 0; i < count; ++i) {

@@ -12,12 +12,14 @@
 // them from upstream (minus wall friction inside the zone) add up to P*A, i.e. a mean axial stress
 // P across A at the zone's upstream face.
 //
-// Sharing: by projected area (pellet i gets P*A * r_i^2 / sum r_j^2, the default; a pressure acts
-// on area) or equally (P*A / n). Either way the sum over the zone is exactly P*A(t) whenever the
-// zone holds at least one pellet. An empty zone applies nothing (the bed front has not reached it,
-// and no force acts anywhere). A lone pellet in the zone feels the whole P*A: for it the zone is a
-// potential step of height P*A*ell that reflects it elastically unless the bed pushes it through,
-// which is the restriction we want; make ell several pellet diameters so the zone holds many.
+// The force is a pressure on the area the pellets present: the total is -P * min(A, S / phi_hex),
+// S = sum of pi r_i^2 over the pellets in the zone and phi_hex = pi / (2 sqrt 3) (discs packed
+// hexagonally cover 90.7 % of a plane). Once the zone holds at least one full layer the total is
+// exactly P*A; a few pellets arriving at the zone feel P * pi r^2 / phi_hex each, not the whole
+// P*A (a lone pellet carrying P*A would be pushed into its neighbours by a force the soft seed
+// spring turns into overlaps of a diameter at 1 kPa). Sharing: by projected area (pellet i gets
+// the total * r_i^2 / sum r_j^2, the default) or equally (total / n). An empty zone applies
+// nothing (the bed front has not reached it).
 // Ramp: P(t) goes linearly from the previous value to the target over ramp_time after each
 // set_pressure (and after construction, from 0), so the bed is not hit by a shock.
 // Units: SI throughout (Pa, m, s, N).
@@ -49,7 +51,8 @@ struct BackPressureReport {
   Real time = 0;             // [s]
   Real pressure = 0;         // P(t) applied [Pa]
   std::size_t pellets = 0;   // pellets in the zone
-  Real applied_force = 0;    // sum of the axial forces applied (<= 0, = -P(t) A if pellets > 0) [N]
+  Real applied_force = 0;    // sum of the axial forces applied (<= 0; = -P(t) A once a layer is in) [N]
+  Real coverage = 0;         // min(1, sum pi r^2 / (phi_hex A)) of the pellets in the zone
 };
 
 class BackPressureZone {

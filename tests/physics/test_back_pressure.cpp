@@ -82,7 +82,9 @@ TEST(BackPressure, StaticWallReactionIsWeightPlusPressureTimesAreaAndTheAppliedS
     sys.step();
     const auto& r = zone->last();
     ASSERT_GT(r.pellets, 0u) << "the zone emptied at t = " << sys.time();
-    // Exact: the differenced sum and the zone's report are -P(t) A to rounding.
+    // Exact: the differenced sum and the zone's report are -P(t) A to rounding (the zone holds
+    // more than a layer of pellets, so its coverage is 1).
+    ASSERT_EQ(r.coverage, 1.0);
     ASSERT_NEAR(*added, -r.pressure * bp.area, 1e-12 * PA);
     ASSERT_NEAR(r.applied_force, -r.pressure * bp.area, 1e-12 * PA);
     ++checked;
@@ -128,16 +130,29 @@ TEST(BackPressure, EmptyZoneAppliesNothingAndSharesFollowProjectedArea) {
   EXPECT_EQ(zone.last().pellets, 2u);
   EXPECT_DOUBLE_EQ(p.f[0].x(), 0.0);
   EXPECT_DOUBLE_EQ(p.f[3].x(), 0.0);
-  EXPECT_NEAR(p.f[1].x(), -1.0 * 0.2, 1e-15);  // P A = 1 N, shares 1:4
-  EXPECT_NEAR(p.f[2].x(), -1.0 * 0.8, 1e-15);
+  // Two pellets cover far less than the 2e-3 m^2 face: the pressure acts on their own area,
+  // total P pi (r1^2 + r2^2) / phi_hex, not P A = 1 N; shares 1:4.
+  const Real phi_hex = M_PI / (2 * std::sqrt(3.0));
+  const Real total = 500 * M_PI * (1e-6 + 4e-6) / phi_hex;
+  EXPECT_NEAR(zone.last().coverage, total / 1.0, 1e-15);
+  EXPECT_NEAR(p.f[1].x(), -total * 0.2, 1e-15);
+  EXPECT_NEAR(p.f[2].x(), -total * 0.8, 1e-15);
   EXPECT_DOUBLE_EQ(p.f[2].y(), 0.0);
 
   bp.share = dem::BackPressureParams::Share::equal;
   dem::BackPressureZone equal(bp);
   for (auto& f : p.f) f.setZero();
   equal.apply(p, 0.0);
-  EXPECT_NEAR(p.f[1].x(), -0.5, 1e-15);
-  EXPECT_NEAR(p.f[2].x(), -0.5, 1e-15);
+  EXPECT_NEAR(p.f[1].x(), -0.5 * total, 1e-15);
+  EXPECT_NEAR(p.f[2].x(), -0.5 * total, 1e-15);
+  // A face they cover: the full P A, whatever their projected area beyond it.
+  bp.area = 1e-5;  // < pi (r1^2 + r2^2) / phi_hex = 1.73e-5 m^2
+  dem::BackPressureZone covered(bp);
+  for (auto& f : p.f) f.setZero();
+  covered.apply(p, 0.0);
+  EXPECT_EQ(covered.last().coverage, 1.0);
+  EXPECT_NEAR(covered.last().applied_force, -500 * 1e-5, 1e-18);
+  bp.area = 2e-3;
 
   dem::Particles far;
   far.add(0, Vec3(0.0, 0, 0), Vec3::Zero(), 1e-3, 945);
