@@ -46,8 +46,9 @@ void mesh(Mesher& m, const dem::HelicalFlight& f, int per_turn) {
   const auto& p = f.params();
   const Real b = f.helix_b(), a = f.axial_thickness();
   for (int j = 0; j < p.starts; ++j) {
-    // Centre of start j: x_c(θ) = x0 + b (θ − θ0 − 2π j / n) (helical_flight.hpp), meshed where the
-    // whole band is inside [x0, x1] (the flat-cut end pieces are left out).
+    // Centre of start j: x_c(θ) = x0 + b (θ − θ0 − 2π j / n) (helical_flight.hpp): the full band
+    // where it is inside [x0, x1], then the flat-cut end pieces (helical_flight.hpp: the band cut
+    // by the planes x = x0 and x = x1).
     const Real thj = p.start_angle + 2 * kPi * j / p.starts;
     const Real th0 = thj + 0.5 * a / b;
     const Real th_end = thj + (p.x1 - p.x0 - 0.5 * a) / b;
@@ -62,7 +63,50 @@ void mesh(Mesher& m, const dem::HelicalFlight& f, int per_turn) {
       const Real th = th0 + u * (th_end - th0);
       return cyl(xc(th) - 0.5 * a + v * a, p.barrel_radius, th);
     }, n, 1);
+    const int ne = std::max(2, per_turn * static_cast<int>(std::ceil(a / (2 * kPi * b) * 8)) / 8);
+    const Real Rr = p.root_radius, H = p.barrel_radius - p.root_radius;
+    // Start piece, θ in [θ_j − a/2b, θ_j + a/2b]: the pushing flank only (the trailing one is cut
+    // away), the crest from x0, and the cap in the plane x = x0.
+    const Real ts = thj - 0.5 * a / b;
+    m.grid([&](Real u, Real v) {
+      const Real th = ts + u * (th0 - ts);
+      return cyl(xc(th) + 0.5 * a, Rr + v * H, th);
+    }, ne, 4);
+    m.grid([&](Real u, Real v) {
+      const Real th = ts + u * (th0 - ts);
+      return cyl(p.x0 + v * (xc(th) + 0.5 * a - p.x0), p.barrel_radius, th);
+    }, ne, 1);
+    m.grid([&](Real u, Real v) { return cyl(p.x0, Rr + v * H, ts + u * (th0 - ts)); }, ne, 4);
+    // End piece, θ in [θ_end, θ_end + a/b]: the trailing flank, the crest to x1, the cap at x1.
+    const Real te = th_end + a / b;
+    m.grid([&](Real u, Real v) {
+      const Real th = th_end + u * (te - th_end);
+      return cyl(xc(th) - 0.5 * a, Rr + v * H, th);
+    }, ne, 4);
+    m.grid([&](Real u, Real v) {
+      const Real th = th_end + u * (te - th_end);
+      const Real lo = xc(th) - 0.5 * a;
+      return cyl(lo + v * (p.x1 - lo), p.barrel_radius, th);
+    }, ne, 1);
+    m.grid([&](Real u, Real v) { return cyl(p.x1, Rr + v * H, th_end + u * (te - th_end)); }, ne, 4);
   }
+}
+
+// The throat's four vertical walls, from where they meet the barrel up to z_top.
+void mesh(Mesher& m, const dem::HopperThroat& h) {
+  const auto& p = h.params();
+  const Real R = p.barrel_radius, hl = 0.5 * p.length, hw = 0.5 * p.width;
+  auto z_barrel = [R](Real y) { return std::sqrt(std::max(Real(0), R * R - y * y)); };
+  for (const Real x : {p.x - hl, p.x + hl})  // up- and downstream walls, across y
+    m.grid([&](Real u, Real v) {
+      const Real y = -hw + u * 2 * hw;
+      return Vec3(x, y, z_barrel(y) + v * (p.z_top - z_barrel(y)));
+    }, 16, 8);
+  for (const Real y : {-hw, hw})  // side walls, along x
+    m.grid([&](Real u, Real v) {
+      const Real zb = z_barrel(y);
+      return Vec3(p.x - hl + u * 2 * hl, y, zb + v * (p.z_top - zb));
+    }, 16, 8);
 }
 
 void mesh_cylinder(Mesher& m, Real r, Real x0, Real x1, int per_turn) {
@@ -88,6 +132,7 @@ Triangles triangulate_walls(const dem::System& sys, int per_turn) {
       mesh_cylinder(m, r->params().radius0, r->params().x0, r->params().x1, per_turn);
     if (const auto* b = std::get_if<dem::Barrel>(&w.shape))
       mesh_cylinder(m, b->params().radius, xlo, xhi, per_turn);
+    if (const auto* h = std::get_if<dem::HopperThroat>(&w.shape)) mesh(m, *h);
   }
   return t;
 }

@@ -1,4 +1,5 @@
-// The ParaView scene: every vertex of the triangulated flight, root and barrel lies on the analytic
+// The ParaView scene: every vertex of the triangulated flight (its flat-cut end pieces included),
+// root, barrel and hopper throat lies on the analytic
 // surface it stands for (gap 0 in the wall's frame, at the wall's current angle), and the files
 // hold as many points and cells as the triangulation and the pellets.
 #include <gtest/gtest.h>
@@ -36,6 +37,13 @@ dem::System screw_system(Real angle) {
   dem::BarrelParams bp;
   bp.radius = 0.0254;
   sys.add_wall({"barrel", dem::Barrel(bp), 0.28, {}, {}, {}});
+  dem::HopperThroatParams hp;
+  hp.barrel_radius = 0.0254;
+  hp.x = 0.05;
+  hp.length = 0.03;
+  hp.width = 0.02;
+  hp.z_top = 0.0554;
+  sys.add_wall({"hopper", dem::HopperThroat(hp), 0.3, {}, {}, {}});
   sys.add_particle(Vec3(0.01, 0.02, 0), Vec3::Zero(), 1.5e-3, 945);
   sys.add_particle(Vec3(0.14, 0, -0.02), Vec3(0.1, 0, 0), 1.5e-3, 945);
   return sys;
@@ -54,6 +62,18 @@ TEST(VtkScene, EveryVertexLiesOnItsAnalyticSurface) {
     worst = std::max(worst, std::abs(dem::wall_gap(w, t.points[k])));
   }
   EXPECT_LT(worst, 1e-9);  // m
+  // Every wall is drawn, and the flights' end caps are: vertices in the planes x = x0 and x1.
+  std::vector<int> cells_of_wall(sys.walls().size(), 0);
+  for (int w : t.wall) ++cells_of_wall[w];
+  for (std::size_t w = 0; w < cells_of_wall.size(); ++w) EXPECT_GT(cells_of_wall[w], 0) << w;
+  int at_x0 = 0, at_x1 = 0;
+  for (std::size_t k = 0; k < t.points.size(); ++k)
+    if (wall_of_point[k] == 0) {
+      at_x0 += std::abs(t.points[k].x()) < 1e-12;
+      at_x1 += std::abs(t.points[k].x() - 0.15) < 1e-12;
+    }
+  EXPECT_GT(at_x0, 2 * 10);  // a cap grid per start at each end
+  EXPECT_GT(at_x1, 2 * 10);
 }
 
 int count_after(const std::string& file, const std::string& keyword) {
