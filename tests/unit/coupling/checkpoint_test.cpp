@@ -207,7 +207,8 @@ TEST(Checkpoint, ExtruderRunStoppedAndResumedEqualsUninterrupted) {
   TempDir tmp;
   const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
   const std::vector<std::string> sets{"run.duration=0.03", "run.progress_interval=0.01",
-                                      "output.checkpoint_interval=0.0117"};
+                                      "output.checkpoint_interval=0.0117",
+                                      "output.observe_every_deg=9"};
   const Case c = Case::load(case_file, sets);
   const fs::path whole = tmp.path() / "whole", stopped = tmp.path() / "stopped";
   ASSERT_EQ(run_case(c, options(whole, case_file)), 0);
@@ -228,6 +229,26 @@ TEST(Checkpoint, ExtruderRunStoppedAndResumedEqualsUninterrupted) {
   EXPECT_EQ(res["feed"], ref["feed"]);
   EXPECT_EQ(res["screw_turns"], ref["screw_turns"]);
   EXPECT_EQ(res["screw_torque"], ref["screw_torque"]);
+  // The observers too: the same observations, output rate and profiles, bit for bit.
+  EXPECT_EQ(res["measurements"], ref["measurements"]);
+  EXPECT_EQ(res["mass_flow_kg_per_h"], ref["mass_flow_kg_per_h"]);
+  EXPECT_EQ(res["packing_fraction_mean"], ref["packing_fraction_mean"]);
+  EXPECT_GT(ref["measurements"]["observations"].get<int>(), 1);
+  if (fs::exists("/usr/bin/python3")) {
+    // Every dataset of results.h5 equal element for element (NaN equal to NaN).
+    const std::string script =
+        "import sys, h5py, numpy as np\n"
+        "a = h5py.File(sys.argv[1]); b = h5py.File(sys.argv[2]); names = []\n"
+        "a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)\n"
+        "bad = [n for n in names if n not in b or not np.array_equal(a[n][()], b[n][()], "
+        "equal_nan=a[n].dtype.kind == 'f')]\n"
+        "print(len(names), 'datasets; differ:', bad); sys.exit(1 if bad or not names else 0)\n";
+    const fs::path py = tmp.path() / "same.py";
+    std::ofstream(py) << script;
+    const std::string cmd = "/usr/bin/python3 '" + py.string() + "' '" + (whole / "results.h5").string() +
+                            "' '" + (stopped / "results.h5").string() + "'";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
