@@ -310,13 +310,15 @@ void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
     b.set("applied_pressure_Pa", last.pressure);
     b.set("pellets_in_zone", last.pellets);
     b.set("applied_force_N", last.applied_force);
+    b.set("coverage", last.coverage);
     b.set("at_time_s", last.time);
     b.set("zone_start_m", bp.x_end - bp.zone_length);
     b.set("zone_end_m", bp.x_end);
     b.set("area_m2", bp.area);
     b.set("ramp_time_s", bp.ramp_time);
     b.set("about", "the zone's last step: P(t) applied, pellets whose centres lie in the zone, "
-                   "the sum of the axial forces on them (-P A when the zone holds a pellet)");
+                   "the sum of the axial forces on them (-P A coverage; coverage = min(1, sum pi r^2 / "
+                   "(phi_hex A)) of the pellets in the zone)");
     s.set("back_pressure", b);
   }
   if (feed) {

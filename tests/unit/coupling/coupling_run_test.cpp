@@ -116,12 +116,16 @@ TEST(CouplingRun, OneWayWritesTheFeedSectionKeysAndThePlugProfile) {
     EXPECT_EQ(c["interface"]["source"], "fallback");
     EXPECT_DOUBLE_EQ(c["interface"]["position_m"].get<double>(), 0.1016 - 0.012);
   }
-  // The zone reports what it applied: P A on the pellets in it.
+  // The zone reports what it applied: P A times the share of the face its pellets cover.
   const json& bp = s["back_pressure"];
   EXPECT_DOUBLE_EQ(bp["target_pressure_Pa"].get<double>(), 20.0);
   EXPECT_DOUBLE_EQ(bp["applied_pressure_Pa"].get<double>(), 20.0);  // ramp over by 0.05 s
   if (bp["pellets_in_zone"].get<int>() > 0) {
-    EXPECT_NEAR(bp["applied_force_N"].get<double>(), -20.0 * bp["area_m2"].get<double>(), 1e-12);
+    const double cover = bp["coverage"].get<double>();
+    EXPECT_GT(cover, 0.0);
+    EXPECT_LE(cover, 1.0);
+    EXPECT_NEAR(bp["applied_force_N"].get<double>(), -20.0 * bp["area_m2"].get<double>() * cover,
+                1e-12);
   }
   // The plug section from the interface: its pressure at the interface is the DEM's stress, the
   // comparison with the plug's own open discharge is there.
