@@ -654,7 +654,9 @@ int run_case(const Case& c, const RunOptions& opt) {
     const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // escapes, a pre-fill
     return coupling_rc != 0 ? coupling_rc : rc;
   } catch (const std::exception& e) {
-    if (!checkpoints.written()) out.fail(e);
+    // Input errors keep their kind (exit 2); a run that stopped says where its last good
+    // checkpoint is, or that it wrote none.
+    if (dynamic_cast<const InputError*>(&e)) out.fail(e);
     out.fail(std::runtime_error(checkpoints.explain(e.what(), sys)));
   }
   return 0;
