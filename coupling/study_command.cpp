@@ -369,11 +369,11 @@ std::vector<Recommendation> recommend(const StudySpec& spec, const std::vector<S
     r.cost_rel = best;
     std::vector<std::string> parts;
     if (!r.reference)
-      parts.push_back(fmt::format("within the tolerances at {:.0f} % of the reference's wall time",
-                                  100 * best));
+      parts.push_back(
+          fmt::format("within the tolerances at {:.0f} % of the reference's cost", 100 * best));
     else if (outside.empty() && unfinished.empty())
       parts.push_back(
-          fmt::format("no other value saves {:.0f} % of the wall time", 100 * tol.min_saving));
+          fmt::format("no other value saves {:.0f} % of the cost", 100 * tol.min_saving));
     if (!outside.empty())
       parts.push_back(fmt::format("outside the tolerances: {}", fmt::join(outside, "; ")));
     if (!unfinished.empty())
@@ -619,8 +619,9 @@ void write_study(const StudyOptions& opt, const StudyPlan& plan, const Batch& ba
   m += fmt::format(
       "\nTolerances: output within {:.0f} %, mean packing within {:.3g}, total variation of the "
       "coordination distribution within {:.3g}, velocity RMS (both components) within {:.0f} % "
-      "of the reference's; a value counts as cheaper when it saves at least {:.0f} % of the wall "
-      "time. – = not comparable (the reference reports no output, or no common bins).\n\n",
+      "of the reference's; a value counts as cheaper when it saves at least {:.0f} % of the cost "
+      "(CPU time where the study measured it for both runs, else wall time). – = not comparable "
+      "(the reference reports no output, or no common bins).\n\n",
       100 * tol.output_rel, tol.packing_abs, tol.coordination_tv, 100 * tol.velocity_rel_rms,
       100 * tol.min_saving);
   if (t.have_noise)

@@ -2,11 +2,12 @@
 // [--from PREFILL.h5] [--threads N] --out DIR [--force] [--no-plot]`: measures what the speed
 // settings cost in accuracy. Each knob is varied alone around the case's own settings (one run per
 // value, not the product of the knobs); the knob's reference run is its first value (the finest)
-// unless --reference names another. Per run: wall time and particle-steps/s, and the deviation
-// from the reference in output rate, mean packing fraction, coordination distribution and velocity
-// profiles; then DIR/study.csv, study.json, study.md (table and recommendation) and pareto.png.
-// Runs go through the sweep's batch machinery (resumable; runs that resolve to the same case and
-// thread count are run once and shared). Layout, metrics and tolerances: docs/speed-accuracy.md.
+// unless --reference names another. Per run: CPU and wall time and particle-steps/s, and the
+// deviation from the reference in output rate, mean packing fraction, coordination distribution and
+// velocity profiles; then DIR/study.csv, study.json, study.md (table and recommendation) and
+// pareto.png. Runs go through the sweep's batch machinery (resumable; runs that resolve to the same
+// case and thread count are run once and shared). Layout, metrics and tolerances:
+// docs/speed-accuracy.md.
 #pragma once
 #include <cmath>
 #include <cstddef>
@@ -95,7 +96,7 @@ struct RunFigures {
   double mass_flow_kg_per_h = 0, packing_fraction_mean = 0;  // NaN when not reported
   // CPU seconds of the run as the study measured them (the process's CPU clock across the run;
   // set by the study, not read from the folder; NaN when unknown, e.g. a run kept from before
-  // the study kept track). Unlike wall time it hardly depends on what else the machine runs.
+  // the study kept track). It depends less than wall time on what else the machine runs.
   double cpu_seconds = std::nan("");
   std::vector<double> contacts, frequency_end;  // /coordination
   AlongProfile along;
@@ -116,8 +117,8 @@ Deviation deviation(const RunFigures& run, const RunFigures& ref);
 // The cost compared: cpu_seconds when both runs have it, else wall_seconds.
 double run_cost(const RunFigures& run, const RunFigures& ref);
 
-// The tolerances of the recommendation, and the least saving of wall time that counts as cheaper
-// (wall times of equal work differ by a few per cent from run to run).
+// The tolerances of the recommendation, and the least saving of cost (run_cost) that counts as
+// cheaper (the times of equal work differ from run to run, see docs/speed-accuracy.md).
 struct StudyTolerances {
   double output_rel = 0.02;
   double packing_abs = 0.01;
@@ -137,13 +138,13 @@ StudyTolerances widened_to_noise(const StudyTolerances& tol, const Deviation& no
 // The quantities outside their tolerance, "output, velocity" (empty when none).
 std::string violations(const Deviation& d, const StudyTolerances& tol);
 
-// Per knob (run.seed, the noise probe, left out): the value with the least wall time among those
-// within the tolerances, when it saves at least min_saving of the reference's wall time; else the
+// Per knob (run.seed, the noise probe, left out): the value with the least cost among those
+// within the tolerances, when it saves at least min_saving of the reference's cost; else the
 // reference. why says which values were outside which tolerance, and which did not finish.
 struct Recommendation {
   std::string knob, value;
   bool reference = false;  // the reference was kept
-  double cost_rel = 1;     // its wall time over the reference's
+  double cost_rel = 1;     // its cost over the reference's
   std::string why;
 };
 std::vector<Recommendation> recommend(const StudySpec& spec, const std::vector<StudyRun>& runs,
