@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The seed's Table 3: seven flow runs from the settled pre-fill, one per screw speed, each resumable.
 # usage: scripts/seed_table3.sh PREFILL.h5 [OUTDIR]   (default OUTDIR results/table3)
-#   SHORT=1   shortened flow times (one to two revolutions; the window is the last 3/4 of each
-#             run), which fit a 2-core session: about 9 s of flow in all instead of the seed's 61 s
+#   SHORT=1   shortened flow times (1.5-2 revolutions at 100-180 rpm, less at the low speeds; the
+#             window is the last 3/4 of each run), which fit a 2-core session: 6.6 s of flow in
+#             all instead of the seed's 61 s
 #   THREADS=N OpenMP threads per run (default 1)
 #   RUNS="5 7" only these runs (two invocations with different RUNS share two cores)
 # A run whose folder is complete is skipped; a stopped one (OUTDIR/runK.partial) is resumed.
@@ -17,10 +18,10 @@ if [ "${SHORT:-0}" = 1 ]; then
   table='5 100 1.2
 7 180 0.67
 6 150 0.8
-4 50 1.2
-3 30 2.0
-2 20 1.5
-1 10 1.5'
+4 50 0.9
+3 30 1.0
+2 20 1.0
+1 10 1.0'
   window=0.25
 else
   # run  rpm  flow time [s]   (seed Table 3)
