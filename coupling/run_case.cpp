@@ -21,6 +21,7 @@
 #include "coupling/extruder_scene.hpp"
 #include "coupling/feed_section.hpp"
 #include "coupling/measurements.hpp"
+#include "coupling/plot_command.hpp"
 #include "coupling/output/checkpoint.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/output/summary.hpp"
@@ -651,6 +652,15 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.write(out.path("summary.json"));
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());
+    // The figures, from the committed results (a missing matplotlib is a warning, not a failure).
+    if (!c.flag("output.summary_only") && c.flag("output.plots")) {
+      try {
+        const auto figures = make_plots(out.dir());
+        fmt::print("feedzone: {} figure(s) in {}\n", figures.size(), (out.dir() / "figures").string());
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
+      }
+    }
     const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // escapes, a pre-fill
     return coupling_rc != 0 ? coupling_rc : rc;
   } catch (const std::exception& e) {

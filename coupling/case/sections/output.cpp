@@ -14,6 +14,9 @@ SectionSpec output_section() {
               {"output.checkpoint_interval", ValueType::Real, "s", 0.0, Range::at_least(0),
                "Simulated time between checkpoints (DIR/checkpoint.h5, the last good one kept, "
                "replaced atomically); 0 = only at the end. Every run writes one at the end."},
+              {"output.plots", ValueType::Boolean, "-", true, Range::any(),
+               "Draw DIR/figures/*.png at the end of the run (scripts/plot_results.py with "
+               "python3-matplotlib and python3-h5py; without them a warning, not a failure)."},
               {"output.observe_every_deg", ValueType::Real, "deg", 90.0, Range::open_closed(0, 3600),
                "Screw rotation between observations (time series, profiles, coordination; the "
                "seed observes every 90 deg). While the screw stands still, observe_interval_s."},
