@@ -79,6 +79,7 @@ def main():
     ap.add_argument("runs")
     ap.add_argument("--plug")
     ap.add_argument("--plug-dem")
+    ap.add_argument("--plug-dem-density", default="?", help="the bulk density of --plug-dem, for the table")
     ap.add_argument("--out", default="docs")
     a = ap.parse_args()
     figdir = os.path.join(a.out, "figures", "validation")
@@ -99,7 +100,7 @@ def main():
     P("")
     P("| run | rpm | seed flow time [s] | ours [s] | window [s] | output at 4.5 L/D [kg/h] | spread (sd of 90° intervals) [kg/h] | intervals | wall [s] | particle-steps/s |")
     P("|---|---|---|---|---|---|---|---|---|---|")
-    xs, ys = [], []
+    xs, ys, sds = [], [], []
     for k, (rpm, t) in SEED_TABLE3.items():
         r = runs[k]
         if not r:
@@ -113,6 +114,7 @@ def main():
           f"{s.get('mass_flow_intervals', 0)} | {s.get('wall_seconds', 0):.0f} | {s.get('particle_steps_per_second', 0):.3g} |")
         xs.append(rpm)
         ys.append(q)
+        sds.append(s.get("mass_flow_std_kg_per_h", 0.0))
     P("")
 
     P("## Specific output (seed Fig 8, Table 4)")
@@ -132,9 +134,10 @@ def main():
             P(f"| feedzone Darnell–Mol, ρ_b = 524.5 kg/m³ (`feedzone plug cases/seed/plug-table2.toml`) | {pv:.3f} | {origin - pv:+.3f} |")
         pd = plug_value(a.plug_dem)
         if pd:
-            P(f"| feedzone Darnell–Mol, ρ_b from the DEM's packing | {pd:.3f} | {origin - pd:+.3f} |")
+            P(f"| feedzone Darnell–Mol, ρ_b = {a.plug_dem_density} kg/m³ from the DEM's packing at 4.5 L/D, 100 rpm (`--set plug_bulk_density.value=...`) | {pd:.3f} | {origin - pd:+.3f} |")
         fig, ax = plt.subplots(figsize=(5, 3.6))
-        ax.plot(xs, ys, "o", label="feedzone DEM, 4.5 L/D")
+        ax.errorbar(xs, ys, yerr=sds, fmt="o", capsize=3,
+                    label="feedzone DEM, 4.5 L/D (bars: sd of the 90° intervals)")
         xx = np.linspace(0, max(xs) * 1.05, 50)
         ax.plot(xx, origin * xx, "-", label=f"fit through 0: {origin:.3f} kg/h/rpm")
         ax.plot(xx, 1.31 * xx, "--", color="grey", label="seed DEM: 1.31 kg/h/rpm")
@@ -216,10 +219,19 @@ def main():
             plt.close(fig)
             P("![velocity across](figures/validation/fig11_12_velocity_across.png)")
             P("")
-            P(f"At 2.5 L/D, down-channel velocity near the pushing flight {vd[-1]:+.3f} m/s, near the trailing "
-              f"flight {vd[0]:+.3f} m/s, mean {np.mean(vd):+.3f} m/s; cross-channel mean {np.mean(vc):+.3f} m/s. "
-              "The seed: down-channel positive near the pushing flight and negative near the trailing one, "
-              "positive on average; cross-channel positive.")
+            vdl = h.get("profiles/across_channel/v_lab_down")
+            vcl = h.get("profiles/across_channel/v_lab_cross")
+            P(f"At 2.5 L/D, screw frame: down-channel velocity near the pushing flight {vd[-1]:+.3f} m/s, near "
+              f"the trailing flight {vd[0]:+.3f} m/s, mean {np.mean(vd):+.3f} m/s; cross-channel mean "
+              f"{np.mean(vc):+.3f} m/s.")
+            if vdl is not None and vcl is not None:
+                P(f"Barrel (lab) frame: down-channel near the pushing flight {vdl[-1]:+.3f} m/s, near the trailing "
+                  f"flight {vdl[0]:+.3f} m/s, mean {np.mean(vdl):+.3f} m/s; cross-channel mean {np.mean(vcl):+.3f} m/s.")
+            P("")
+            P("The seed: down-channel positive near the pushing flight and negative near the trailing one, "
+              "positive on average; cross-channel positive. It does not say in which frame; the helical basis "
+              "and both frames are defined in dem/observers/helical_coordinates.hpp (a pellet at rest in the "
+              "barrel has screw-frame down-channel velocity −ω r²/N > 0).")
             P("")
 
     P("## Packing fraction (seed Figs 14, 15)")
@@ -255,7 +267,9 @@ def main():
         m = pk > 0.05
         P("![packing along](figures/validation/fig15_packing_along.png)")
         P("")
-        P(f"At 100 rpm the packing along the filled channel ranges {pk[m].min():.2f}–{pk[m].max():.2f} "
+        near = (x > 4.0) & (x < 5.0)
+        P(f"At 100 rpm the packing along the filled channel ranges {pk[m].min():.2f}–{pk[m].max():.2f}, "
+          f"{pk[near].mean():.3f} around the flow section (4–5 L/D) "
           f"(seed: 0.5–0.7 along the channel, the bed less filled towards the discharge).")
     P("")
     P("## What the paper does not give: our choices")
