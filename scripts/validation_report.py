@@ -272,6 +272,29 @@ def main():
           f"{pk[near].mean():.3f} around the flow section (4–5 L/D) "
           f"(seed: 0.5–0.7 along the channel, the bed less filled towards the discharge).")
     P("")
+    P("## Reading")
+    P("")
+    if len(xs) >= 2:
+        P(f"- Specific output: {origin:.3f} kg/h/rpm from {len(xs)} of the seven speeds, "
+          f"{100 * (origin - 1.31) / 1.31:+.1f} % against the seed's DEM and {100 * (origin - 1.36) / 1.36:+.1f} % "
+          "against the experiment. Nothing was tuned; the difference is not explained yet (candidates: the "
+          "hopper and its level feed, which the paper does not give, and the short flow times below).")
+    for k in sorted(done):
+        ts = done[k]["h5"].get("time_series/mass_flow_kg_per_h")
+        if ts is None:
+            continue
+        f = ts[np.isfinite(ts)]
+        if len(f) >= 3:
+            P(f"- {SEED_TABLE3[k][0]} rpm: the 90° output went from {f[0]:.1f} to {f[-1]:.1f} kg/h over the run "
+              "(first and last interval): the shortened runs are still settling into their flow, so the "
+              "full-length runs may move the slope.")
+    missing = [f"{SEED_TABLE3[k][0]} rpm" for k in SEED_TABLE3 if not runs[k]]
+    if missing:
+        P(f"- Not run yet: {', '.join(missing)} (`SHORT=1 RUNS=\"1 2 3\" scripts/seed_table3.sh PREFILL.h5 DIR`).")
+    P("- Across the channel at 2.5 L/D the down-channel velocity does not change sign between the flights "
+      "in either frame, unlike the seed's Fig 11; the seed does not state its frame or its averaging, and "
+      "this is open.")
+    P("")
     P("## What the paper does not give: our choices")
     P("")
     P("| item | ours | where | sensitivity |")
@@ -285,9 +308,10 @@ def main():
     P("")
     P("Flow times: the seed's Table 3 runs are 61 s of flow in all, about 10 hours on one core here "
       "(~400 s of wall time per simulated second for 22,500 pellets). The runs above are shortened "
-      "(`SHORT=1`: one to two revolutions each), which is enough for a mean output over whole "
-      "revolutions at 30 rpm and above; at 10 and 20 rpm the window is a fraction of a revolution and "
-      "the flight passing the counting section makes the mean uncertain (the spread column). The "
+      "(`SHORT=1`: 1.5–2 revolutions at 100–180 rpm, 0.75 at 50 rpm, 0.17–0.5 at 10–30 rpm; the window "
+      "is the last 3/4 of each run). At the low speeds the window is a fraction of a revolution and "
+      "the flight passing the counting section makes the mean uncertain (the spread column). Wall "
+      "times above are on one core of the shared 2-core machine with a second run beside it. The "
       "full-length runs are `scripts/seed_table3.sh PREFILL.h5` (resumable).")
     P("")
     with open(os.path.join(a.out, "validation.md"), "w") as f:
