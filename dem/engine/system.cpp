@@ -29,6 +29,47 @@ double seconds_since(Clock::time_point t0) {
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
 
+// Which contact overlaps most, and where: once, when the overlap guard trips (every listed pair,
+// and every particle against every wall, by geometry).
+std::string largest_overlap(const System& sys) {
+  const Particles& p = sys.particles();
+  const VerletList& list = sys.verlet();
+  const Real period = sys.settings().period;
+  Real best = -1;
+  std::string where;
+  auto at = [](const Vec3& x) {
+    return "x = [" + std::to_string(x.x()) + ", " + std::to_string(x.y()) + ", " +
+           std::to_string(x.z()) + "] m";
+  };
+  for (std::size_t i = 0; i < p.size() && i + 1 < list.row_start.size(); ++i)
+    for (auto q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
+      const std::uint32_t j = list.partner[q];
+      Vec3 d = p.x[j] - p.x[i];
+      if (period > 0) d.x() -= period * std::round(d.x() / period);
+      const Real frac =
+          (p.radius[i] + p.radius[j] - d.norm()) / (2 * std::min(p.radius[i], p.radius[j]));
+      if (frac > best) {
+        best = frac;
+        where = "pellets " + std::to_string(p.id[i]) + " and " + std::to_string(p.id[j]) +
+                " at " + at(p.x[i] + 0.5 * d);
+      }
+    }
+  for (const auto& w : sys.walls()) {
+    const WallFrame frame(w.motion);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const SurfacePoint sp = std::visit(
+          [&](const auto& shape) { return shape.closest(frame.to_wall(p.x[i])); }, w.shape);
+      const Real frac = (p.radius[i] - sp.gap) / (2 * p.radius[i]);
+      if (frac > best) {
+        best = frac;
+        where = "pellet " + std::to_string(p.id[i]) + " on wall '" + w.name + "' (patch " +
+                std::to_string(sp.patch) + ") at " + at(p.x[i]);
+      }
+    }
+  }
+  return where.empty() ? "no contact found" : "the largest: " + where;
+}
+
 std::string fmt_nonfinite(const Particles& p, std::size_t k, Real time, std::uint64_t steps) {
   const char* field = !p.x[k].allFinite() ? "position" : !p.v[k].allFinite() ? "velocity"
                                                                               : "angular velocity";
@@ -652,8 +693,8 @@ void System::step() {
         "a contact overlaps by " + std::to_string(stats_.max_overlap_fraction) +
         " of the smaller diameter at step " + std::to_string(steps_) + " (t = " +
         std::to_string(time_) + " s), above run.max_overlap_fraction = " +
-        std::to_string(s_.max_overlap_fraction) +
-        ": the springs are too soft for the load (raise contact.stiffness) or the time step too "
+        std::to_string(s_.max_overlap_fraction) + " (" + largest_overlap(*this) +
+        "): the springs are too soft for the load (raise contact.stiffness) or the time step too "
         "large for the impact speeds (lower run.dt / run.dt_fraction)");
 }
 

@@ -502,6 +502,9 @@ TEST(StabilityBackPressure, SoftSpringUnder100kPaIsStoppedByTheOverlapGuard) {
   EXPECT_NE(what.find("overlaps by"), std::string::npos) << what;
   EXPECT_NE(what.find("above run.max_overlap_fraction = 0.2"), std::string::npos) << what;
   EXPECT_NE(what.find("raise contact.stiffness"), std::string::npos) << what;
+  // It names the contact that overlaps most and where.
+  EXPECT_NE(what.find("the largest: pellet"), std::string::npos) << what;
+  EXPECT_NE(what.find(" at x = ["), std::string::npos) << what;
   EXPECT_EQ(outside_column(c.sys), 0u);  // stopped before anything was pushed through a wall
 }
 
