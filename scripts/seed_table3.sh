@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The seed's Table 3: seven flow runs from the settled pre-fill, one per screw speed, each resumable.
 # usage: scripts/seed_table3.sh PREFILL.h5 [OUTDIR]   (default OUTDIR results/table3)
-#   SHORT=1   shortened flow times (1.5-2 revolutions at 100-180 rpm, less at the low speeds; the
-#             window is the last 3/4 of each run), which fit a 2-core session: 6.6 s of flow in
-#             all instead of the seed's 61 s
+#   SHORT=1   shortened flow times (1.5-2 revolutions at 100-180 rpm, 0.75-1 at 10-50 rpm; the
+#             window is the last 3/4 of each run, at least three 90-degree intervals): 14.6 s of
+#             flow in all instead of the seed's 61 s (a 1.0 s run at 30 rpm had no whole interval
+#             in its window)
 #   THREADS=N OpenMP threads per run (default 1)
 #   RUNS="5 7" only these runs (two invocations with different RUNS share two cores)
 # A run whose folder is complete is skipped; a stopped one (OUTDIR/runK.partial) is resumed.
@@ -19,9 +20,9 @@ if [ "${SHORT:-0}" = 1 ]; then
 7 180 0.67
 6 150 0.8
 4 50 0.9
-3 30 1.0
-2 20 1.0
-1 10 1.0'
+3 30 2.0
+2 20 3.0
+1 10 6.0'
   window=0.25
 else
   # run  rpm  flow time [s]   (seed Table 3)

@@ -100,7 +100,7 @@ def main():
     P("")
     P("| run | rpm | seed flow time [s] | ours [s] | window [s] | output at 4.5 L/D [kg/h] | spread (sd of 90° intervals) [kg/h] | intervals | wall [s] | particle-steps/s |")
     P("|---|---|---|---|---|---|---|---|---|---|")
-    xs, ys, sds = [], [], []
+    xs, ys, sds, too_short = [], [], [], []
     for k, (rpm, t) in SEED_TABLE3.items():
         r = runs[k]
         if not r:
@@ -112,6 +112,9 @@ def main():
         P(f"| {k} | {rpm} | {t} | {s.get('simulated_seconds', 0) - r['h5'].get('time_series/time_s', [0])[0]:.2f} | "
           f"{w.get('start_s', 0):.2f}–{w.get('end_s', 0):.2f} | {q:.2f} | {s.get('mass_flow_std_kg_per_h', float('nan')):.2f} | "
           f"{s.get('mass_flow_intervals', 0)} | {s.get('wall_seconds', 0):.0f} | {s.get('particle_steps_per_second', 0):.3g} |")
+        if s.get("mass_flow_intervals", 0) < 1:
+            too_short.append(f"{rpm} rpm")  # no whole 90-degree interval inside the window
+            continue
         xs.append(rpm)
         ys.append(q)
         sds.append(s.get("mass_flow_std_kg_per_h", 0.0))
@@ -288,6 +291,9 @@ def main():
             P(f"- {SEED_TABLE3[k][0]} rpm: the 90° output went from {f[0]:.1f} to {f[-1]:.1f} kg/h over the run "
               "(first and last interval): the shortened runs are still settling into their flow, so the "
               "full-length runs may move the slope.")
+    if too_short:
+        P(f"- Left out of the fit: {', '.join(too_short)} — the shortened run has no whole 90° interval "
+          "inside its averaging window (its output column reads 0); it needs its longer flow time.")
     missing = [f"{SEED_TABLE3[k][0]} rpm" for k in SEED_TABLE3 if not runs[k]]
     if missing:
         P(f"- Not run yet: {', '.join(missing)} (`SHORT=1 RUNS=\"1 2 3\" scripts/seed_table3.sh PREFILL.h5 DIR`).")
