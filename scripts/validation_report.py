@@ -314,7 +314,7 @@ def main():
     P("")
     P("Flow times: the seed's Table 3 runs are 61 s of flow in all, about 10 hours on one core here "
       "(~400 s of wall time per simulated second for 22,500 pellets). The runs above are shortened "
-      "(`SHORT=1`: 1.5–2 revolutions at 100–180 rpm, 0.75 at 50 rpm, 0.17–0.5 at 10–30 rpm; the window "
+      "(`SHORT=1`: 1.5–2 revolutions at 100–180 rpm, 0.75–1 at 10–50 rpm; the window "
       "is the last 3/4 of each run). At the low speeds the window is a fraction of a revolution and "
       "the flight passing the counting section makes the mean uncertain (the spread column). Wall "
       "times above are on one core of the shared 2-core machine with a second run beside it. The "
