@@ -2,6 +2,7 @@
 // in an h5::Handle. Datasets are chunked with the Fletcher-32 checksum filter and the file uses
 // the 1.8+ object format (checksummed metadata), so a damaged file is refused, not misread.
 #include "coupling/output/checkpoint.hpp"
+#include "coupling/output/results_file.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -233,21 +234,6 @@ void write_file(const fs::path& tmp, const dem::SystemState& st, const Checkpoin
   }
   if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
   if (!f.reset()) w.fail("close failed");
-}
-
-void fsync_path(const fs::path& p, bool directory) {
-  const int fd = ::open(p.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
-  if (fd < 0) {
-    if (directory) return;  // best effort for the folder entry
-    throw CheckpointError(fmt::format("{}: cannot reopen to sync: {}", p.string(),
-                                      std::strerror(errno)));
-  }
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0 && !directory)
-    throw CheckpointError(
-        fmt::format("{}: fsync failed: {}", p.string(), std::strerror(err)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -566,13 +552,11 @@ void write_checkpoint(const fs::path& file, const dem::SystemState& state,
   const h5::ErrorSilencer quiet;
   try {
     write_file(tmp, state, meta);
-    fsync_path(tmp, false);
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec)
-      throw CheckpointError(fmt::format("{}: cannot rename {} over it: {}", file.string(),
-                                        tmp.string(), ec.message()));
-    fsync_path(file.has_parent_path() ? file.parent_path() : fs::path("."), true);
+    try {
+      commit_file(tmp, file);  // fsync, rename over FILE, fsync the folder
+    } catch (const ResultsError& e) {
+      throw CheckpointError(e.what());
+    }
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
