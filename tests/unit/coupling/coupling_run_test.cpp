@@ -4,8 +4,8 @@
 // profile; the hand-off values in summary.json are the DEM's measured values (read back from
 // results.h5 and its time series, exact); two-way stops with the iteration-limit message and its
 // history (exit 1, results written) or converges under loose tolerances. Each run is a few
-// seconds on one core. The monotonicity study over back pressure needs runs long enough to
-// compact the bed and is the documented sweep of cases/seed/feed-section.toml instead.
+// seconds on one core. Monotonicity over back pressure: transition_monotonicity_test.cpp (a
+// denser case, one revolution) and the sweep of cases/seed/feed-section.toml (docs/coupling.md).
 #include <gtest/gtest.h>
 
 #include <array>

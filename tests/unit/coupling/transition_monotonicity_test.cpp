@@ -1,0 +1,111 @@
+// Issue 6: higher back pressure never moves the detected transition downstream. A small DEM case
+// (the seed's channel over three leads, 2,900 pellets placed at random and left to settle, 100
+// rpm for one revolution, the last half averaged in two windows) is run at three back pressures;
+// the plug builds up against the zone at the DEM's end and grows upstream with the pressure.
+//
+// Criteria of this test (case inputs, docs/coupling.md §1): the default coordination 4.5, but
+// packing 0.4 and a quarter-turn sustain length instead of 0.58 and half a turn. Only ~1.4 turns
+// of material are in the channel, so the plug against the end never fills the channel's cross
+// section: its x-bins average the compacted pellets with the empty part of the section, and
+// reach packing 0.45-0.53 while their coordination climbs from 4.2 (300 Pa) to 6 (3 kPa). The
+// monotonicity asserted is that of the detector on real DEM profiles, whatever the thresholds.
+// Three runs of ~2e7 particle-steps each, ~15 s apiece on one core.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/case/case.hpp"
+#include "coupling/run_case.hpp"
+#include "tests/unit/coupling/case_test_util.hpp"
+
+namespace fz::coupling {
+namespace {
+
+using test::TempDir;
+using json = nlohmann::json;
+
+std::string plug_column_case(double pressure) {
+  return "[run]\nduration = 1.0\ndt = 4e-5\nprogress_interval = 0.5\n"
+         "[contact]\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
+         "[particles]\ncount = 2900\ndiameter = 0.003\ndensity = 945\n"
+         "[kinematics]\nrpm = 100.0\n"
+         "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
+         "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n"
+         "[barrel]\ndiameter = 0.0508\nfriction = 0.28\n"
+         "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
+         "length = 0.1524\nfriction = 0.25\n"
+         "[discharge]\ntype = \"open\"\n"
+         "[back_pressure]\npressure = " +
+         std::to_string(pressure) +
+         "\nzone_length = 0.012\nramp_time = 0.05\n"
+         "[plug]\npressure_in = 1.0e3\npressure_out = 40.0\n"
+         "[plug_geometry]\nbarrel_diameter = 0.0508\nchannel_depth = 0.01016\nlead = 0.0508\n"
+         "flight_width = 0.00508\nflights = 1\nlength = 0.2032\n"
+         "[plug_operation]\nscrew_speed_rpm = 100.0\n"
+         "[plug_friction]\nbarrel = 0.28\nscrew = 0.25\n"
+         "[plug_bulk_density]\nlaw = \"constant\"\nvalue = 524.475\n"
+         "[coupling]\nmode = \"one_way\"\nwindows = 2\nwindow_revolutions = 0.25\n"
+         "min_packing = 0.4\nmin_coordination = 4.5\nsustain_length = 0.0127\n";
+}
+
+struct Located {
+  double pressure = 0;
+  std::optional<double> x_LD;  // nullopt: none inside the DEM domain
+  double uncertainty_LD = 0;
+  double max_coordination = 0;
+};
+
+Located locate(const TempDir& tmp, double pressure) {
+  const std::string name = "p" + std::to_string(static_cast<int>(pressure));
+  const auto file = tmp.write(name + ".toml", plug_column_case(pressure));
+  RunOptions opt;
+  opt.out_dir = tmp.path() / name;
+  opt.threads = 1;
+  opt.case_path = file.string();
+  const int rc = run_case(Case::load(file), opt);
+  EXPECT_EQ(rc, 0) << "back pressure " << pressure << " Pa";
+  std::ifstream in(opt.out_dir / "summary.json");
+  const json s = json::parse(in);
+  Located l;
+  l.pressure = pressure;
+  if (s["transition_location_LD"].is_number()) {
+    l.x_LD = s["transition_location_LD"].get<double>();
+    l.uncertainty_LD = s["transition_uncertainty_LD"].get<double>();
+  }
+  l.max_coordination = s["coupling"]["transition"]["max_coordination"].get<double>();
+  return l;
+}
+
+TEST(TransitionMonotonicity, HigherBackPressureNeverMovesThePlugDownstream) {
+  TempDir tmp;
+  std::vector<Located> runs;
+  for (double p : {300.0, 1000.0, 3000.0}) runs.push_back(locate(tmp, p));
+  for (const auto& r : runs)
+    std::cout << "  back pressure " << r.pressure << " Pa: transition "
+              << (r.x_LD ? std::to_string(*r.x_LD) + " +- " + std::to_string(r.uncertainty_LD) +
+                               " L/D"
+                         : std::string("none"))
+              << ", largest coordination " << r.max_coordination << "\n";
+
+  // Not vacuous: the highest pressure forms a plug inside the DEM domain, and the compaction
+  // (the largest coordination reached) grows with the pressure.
+  ASSERT_TRUE(runs.back().x_LD.has_value()) << "no plug at 3 kPa";
+  EXPECT_GT(runs[2].max_coordination, runs[0].max_coordination + 0.5);
+  // A plug where none formed downstream is not allowed either: once found, it stays found.
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t j = i + 1; j < runs.size(); ++j) {
+      if (!runs[i].x_LD) continue;  // none at the lower pressure: anything is upstream of it
+      ASSERT_TRUE(runs[j].x_LD.has_value())
+          << runs[i].pressure << " Pa found a plug, " << runs[j].pressure << " Pa none";
+      EXPECT_LE(*runs[j].x_LD, *runs[i].x_LD + runs[i].uncertainty_LD + runs[j].uncertainty_LD)
+          << runs[j].pressure << " Pa puts the transition downstream of " << runs[i].pressure
+          << " Pa beyond their uncertainties";
+    }
+}
+
+}  // namespace
+}  // namespace fz::coupling
