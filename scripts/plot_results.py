@@ -351,13 +351,16 @@ def plot_sweep(d):
 
 
 def plot_transition_study(d, s):
-    """Transition location (L/D, with its uncertainty) against the one swept key, from each
-    run folder's summary.json."""
+    """The transition-location study (issue 6) against the one swept key, from each run folder's
+    summary.json: (a) the transition in L/D with its uncertainty, a run with none inside the DEM
+    domain drawn at the DEM's end (the back-pressure zone's upstream face) as an open triangle;
+    (b) the DEM's mass flow; (c) the largest packing and coordination the window-mean profile
+    reached, with the criteria's thresholds."""
     swept = s.get("swept") or []
     if len(swept) != 1:
         return
     key = swept[0]
-    xs, ys, es, none_x = [], [], [], []
+    rows = []
     for r in s.get("runs") or []:
         folder = r.get("folder")
         if not folder:
@@ -373,28 +376,65 @@ def plot_transition_study(d, s):
         x = number(r.get(key))
         if math.isnan(x):
             continue
-        y = number(run.get("transition_location_LD"))
-        if math.isnan(y):
-            none_x.append(x)
-            continue
-        xs.append(x)
-        ys.append(y)
-        e = number(run.get("transition_uncertainty_LD"))
-        es.append(0.0 if math.isnan(e) else e)
-    if not xs and not none_x:
+        c = run.get("coupling") or {}
+        t = c.get("transition") or {}
+        bp = run.get("back_pressure") or {}
+        # L/D of the DEM's end: the zone's upstream face over the barrel diameter, the latter
+        # from the profile's own x and x/D.
+        end_ld = math.nan
+        if h5py is not None and os.path.isfile(os.path.join(path, "results.h5")):
+            with h5py.File(os.path.join(path, "results.h5"), "r") as f:
+                g = f.get("coupling/dem_profile")
+                xs_, lds = column(g, "x_m"), column(g, "x_LD")
+                if xs_ is not None and lds is not None:
+                    k = int(len(xs_) // 2)
+                    if xs_[k] != 0:
+                        end_ld = number(bp.get("zone_start_m")) * lds[k] / xs_[k]
+        rows.append(dict(x=x, y=number(run.get("transition_location_LD")),
+                         u=number(run.get("transition_uncertainty_LD")),
+                         G=number(run.get("mass_flow_kg_per_h")), end=end_ld,
+                         phi=number(t.get("max_packing")), z=number(t.get("max_coordination"))))
+    if not rows:
         return
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    if xs:
-        ax.errorbar(xs, ys, yerr=es, fmt="o", color="C3", capsize=3, label="transition ± u")
-    if none_x:
-        top = max(ys) if ys else 0
-        ax.plot(none_x, [top] * len(none_x), "v", color="0.5",
-                label="none inside the DEM domain")
+    rows.sort(key=lambda q: q["x"])
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.3))
+    ax = axes[0]
+    found = [q for q in rows if not math.isnan(q["y"])]
+    none = [q for q in rows if math.isnan(q["y"])]
+    if found:
+        ax.errorbar([q["x"] for q in found], [q["y"] for q in found],
+                    yerr=[0.0 if math.isnan(q["u"]) else q["u"] for q in found], fmt="o",
+                    color="C3", capsize=3, label="transition ± u")
+    if none:
+        ends = [q["end"] for q in none]
+        top = max([e for e in ends if not math.isnan(e)] + [q["y"] for q in found] + [0])
+        ax.plot([q["x"] for q in none], [top if math.isnan(e) else e for e in ends], "v",
+                mfc="none", color="0.4", label="none inside the DEM domain (at its end)")
     ax.set_xlabel(key)
     ax.set_ylabel("transition location [L/D]")
-    ax.set_title("Transition location against " + key)
-    ax.grid(alpha=0.3)
+    ax.set_title("(a) plug onset", fontsize="medium")
     ax.legend(fontsize="small")
+    ax = axes[1]
+    ax.plot([q["x"] for q in rows], [q["G"] for q in rows], "s-", color="C0")
+    ax.set_xlabel(key)
+    ax.set_ylabel("DEM mass flow over the windows [kg/h]")
+    ax.set_title("(b) output", fontsize="medium")
+    ax = axes[2]
+    ax.plot([q["x"] for q in rows], [q["phi"] for q in rows], "o-", color="C2",
+            label="largest packing")
+    ax.set_xlabel(key)
+    ax.set_ylabel("largest packing fraction [-]", color="C2")
+    ax2 = ax.twinx()
+    ax2.plot([q["x"] for q in rows], [q["z"] for q in rows], "^-", color="C1",
+             label="largest coordination")
+    ax2.set_ylabel("largest mean coordination [-]", color="C1")
+    ax.set_title("(c) the profile's maxima (window mean)", fontsize="medium")
+    for a in axes:
+        a.grid(alpha=0.3)
+        if any(q["x"] > 0 for q in rows) and max(q["x"] for q in rows) / max(
+                min(q["x"] for q in rows), 1e-300) > 5:
+            a.set_xscale("log")
+    fig.suptitle("Transition-location study against " + key, fontsize="small")
     save(fig, os.path.join(d, "transition.png"), "transition location against the swept value")
 
 
