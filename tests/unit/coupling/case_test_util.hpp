@@ -91,4 +91,22 @@ inline std::string insert_after(int n, const std::string& text) {
   return join(lines);
 }
 
+// The seed extruder's channel as DEM sections (barrel, screw of `length` m, open discharge) with a
+// back pressure of `pressure` Pa on its last 12 mm, and the plug sections that continue it to
+// 0.2032 m (four leads) against `pressure_out` Pa: the shared part of the coupled-run tests.
+inline std::string seed_channel_coupled(double length, double pressure, double pressure_out) {
+  return "[barrel]\ndiameter = 0.0508\nfriction = 0.28\n"
+         "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
+         "length = " + std::to_string(length) + "\nfriction = 0.25\n"
+         "[discharge]\ntype = \"open\"\n"
+         "[back_pressure]\npressure = " + std::to_string(pressure) +
+         "\nzone_length = 0.012\nramp_time = 0.05\n"
+         "[plug]\npressure_in = 1.0e3\npressure_out = " + std::to_string(pressure_out) + "\n"
+         "[plug_geometry]\nbarrel_diameter = 0.0508\nchannel_depth = 0.01016\nlead = 0.0508\n"
+         "flight_width = 0.00508\nflights = 1\nlength = 0.2032\n"
+         "[plug_operation]\nscrew_speed_rpm = 100.0\n"
+         "[plug_friction]\nbarrel = 0.28\nscrew = 0.25\n"
+         "[plug_bulk_density]\nlaw = \"constant\"\nvalue = 524.475\n";
+}
+
 }  // namespace fz::coupling::test

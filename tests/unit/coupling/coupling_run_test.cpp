@@ -37,20 +37,8 @@ std::string small_case(const std::string& coupling_extra, double pressure = 20.0
          "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\n"
          "[kinematics]\nrpm = 100.0\n"
          "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
-         "across_LD = 1.0\nsnapshot_every_turns = 0\n"
-         "[barrel]\ndiameter = 0.0508\nfriction = 0.28\n"
-         "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
-         "length = 0.1016\nfriction = 0.25\n"
-         "[discharge]\ntype = \"open\"\n"
-         "[back_pressure]\npressure = " +
-         std::to_string(pressure) +
-         "\nzone_length = 0.012\nramp_time = 0.05\n"
-         "[plug]\npressure_in = 1.0e3\npressure_out = 40.0\n"
-         "[plug_geometry]\nbarrel_diameter = 0.0508\nchannel_depth = 0.01016\nlead = 0.0508\n"
-         "flight_width = 0.00508\nflights = 1\nlength = 0.2032\n"
-         "[plug_operation]\nscrew_speed_rpm = 100.0\n"
-         "[plug_friction]\nbarrel = 0.28\nscrew = 0.25\n"
-         "[plug_bulk_density]\nlaw = \"constant\"\nvalue = 524.475\n"
+         "across_LD = 1.0\nsnapshot_every_turns = 0\n" +
+         test::seed_channel_coupled(0.1016, pressure, 40.0) +
          "[coupling]\nwindows = 2\n" +
          (coupling_extra.find("window_revolutions") == std::string::npos
               ? std::string("window_revolutions = 0.1\n")

@@ -34,20 +34,8 @@ std::string plug_column_case(double pressure) {
          "[particles]\ncount = 2900\ndiameter = 0.003\ndensity = 945\n"
          "[kinematics]\nrpm = 100.0\n"
          "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
-         "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n"
-         "[barrel]\ndiameter = 0.0508\nfriction = 0.28\n"
-         "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
-         "length = 0.1524\nfriction = 0.25\n"
-         "[discharge]\ntype = \"open\"\n"
-         "[back_pressure]\npressure = " +
-         std::to_string(pressure) +
-         "\nzone_length = 0.012\nramp_time = 0.05\n"
-         "[plug]\npressure_in = 1.0e3\npressure_out = 40.0\n"
-         "[plug_geometry]\nbarrel_diameter = 0.0508\nchannel_depth = 0.01016\nlead = 0.0508\n"
-         "flight_width = 0.00508\nflights = 1\nlength = 0.2032\n"
-         "[plug_operation]\nscrew_speed_rpm = 100.0\n"
-         "[plug_friction]\nbarrel = 0.28\nscrew = 0.25\n"
-         "[plug_bulk_density]\nlaw = \"constant\"\nvalue = 524.475\n"
+         "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n" +
+         test::seed_channel_coupled(0.1524, pressure, 40.0) +
          "[coupling]\nmode = \"one_way\"\nwindows = 2\nwindow_revolutions = 0.25\n"
          "min_packing = 0.4\nmin_coordination = 4.5\nsustain_length = 0.0127\n";
 }
@@ -60,7 +48,7 @@ struct Located {
 };
 
 Located locate(const TempDir& tmp, double pressure) {
-  const std::string name = "p" + std::to_string(static_cast<int>(pressure));
+  const std::string name = std::string("p").append(std::to_string(static_cast<int>(pressure)));
   const auto file = tmp.write(name + ".toml", plug_column_case(pressure));
   RunOptions opt;
   opt.out_dir = tmp.path() / name;
