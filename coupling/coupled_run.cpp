@@ -70,6 +70,8 @@ CouplingSetup coupling_setup(const Case& c) {
     const auto bp = back_pressure_params(c);
     k.settings.fallback_interface_position = bp.x_end - bp.zone_length;
   }
+  // A persistent plug must hold to the DEM's end: the zone's upstream face, else the screw's end.
+  k.criteria.domain_end = k.settings.fallback_interface_position.value_or(k.dem_end);
   plug_case_from(c, 0.0);  // the [plug*] inputs' own limits, as an InputError now
   return k;
 }

@@ -214,6 +214,8 @@ TransitionCriteria transition_criteria(const Case& c) {
   if (c.has("coupling.max_fluctuation")) t.max_fluctuation = c.real("coupling.max_fluctuation");
   if (c.has("coupling.sustain_length")) t.sustain_length = c.real("coupling.sustain_length");
   t.windows_required = static_cast<std::size_t>(c.integer("coupling.windows_required"));
+  t.onset = c.text("coupling.onset") == "first" ? TransitionCriteria::Onset::first
+                                                : TransitionCriteria::Onset::persistent;
   return t;
 }
 

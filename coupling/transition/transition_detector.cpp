@@ -62,25 +62,29 @@ bool passes(const AxialProfile& w, std::size_t i, const TransitionCriteria& c) {
   return true;
 }
 
-// Index of the first bin that starts a passing run at least `sustain` long, if any.
-std::optional<std::size_t> first_sustained(const AxialProfile& w, const TransitionCriteria& c,
-                                           double sustain) {
+// The first bin of the onset's run (TransitionCriteria::Onset), if any: passing runs at least
+// `sustain` long; persistent takes the last of them if it reaches within `sustain` of the end.
+std::optional<std::size_t> onset_bin(const AxialProfile& w, const TransitionCriteria& c,
+                                     double sustain) {
   const std::size_t n = w.x.size();
-  std::size_t start = 0;
-  double run = 0;
-  bool in_run = false;
-  for (std::size_t i = 0; i < n; ++i) {
+  const double enough = sustain * (1 - 1e-12);  // bins that add up to the length exactly count
+  std::optional<std::size_t> last;
+  double last_end = 0;
+  for (std::size_t i = 0; i < n;) {
     if (!passes(w, i, c)) {
-      in_run = false;
-      run = 0;
+      ++i;
       continue;
     }
-    if (!in_run) in_run = true, start = i, run = 0;
-    run += w.width[i];
-    // (a relative slack so that bins that add up to the length exactly count)
-    if (run >= sustain * (1 - 1e-12)) return start;
+    const std::size_t start = i;
+    double run = 0;
+    while (i < n && passes(w, i, c)) run += w.width[i++];
+    if (run < enough) continue;
+    if (c.onset == TransitionCriteria::Onset::first) return start;
+    last = start, last_end = w.x[i - 1] + 0.5 * w.width[i - 1];
   }
-  return std::nullopt;
+  if (!last) return std::nullopt;
+  const double end = c.domain_end ? *c.domain_end : w.x[n - 1] + 0.5 * w.width[n - 1];
+  return last_end >= end - enough ? last : std::nullopt;
 }
 
 }  // namespace
@@ -97,6 +101,7 @@ void TransitionCriteria::validate() const {
   if (max_fluctuation && !(*max_fluctuation > 0 && std::isfinite(*max_fluctuation)))
     fail(fmt::format("max_fluctuation = {} must be > 0", *max_fluctuation));
   if (!std::isfinite(sustain_length)) fail("sustain_length must be finite");
+  if (domain_end && !std::isfinite(*domain_end)) fail("domain_end must be finite");
 }
 
 TransitionResult detect_transition(const std::vector<AxialProfile>& windows,
@@ -138,7 +143,7 @@ TransitionResult detect_transition(const std::vector<AxialProfile>& windows,
   // Per window.
   double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo, half_bin = 0;
   for (const auto& w : windows) {
-    const auto i = first_sustained(w, criteria, r.sustain_length);
+    const auto i = onset_bin(w, criteria, r.sustain_length);
     if (!i) {
       r.window_x.emplace_back(std::nullopt);
       continue;

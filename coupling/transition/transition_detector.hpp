@@ -39,6 +39,16 @@ struct AxialProfile {
 //   along x, starting at the transition bin; <= 0 means half a lead (half a turn, L/2).
 // - windows_required: how many windows must show a transition; 0 = all of them.
 struct TransitionCriteria {
+  // Which passing run marks the onset (each at least sustain_length long):
+  // - first: the most upstream one (the rule as first stated: the criteria hold over the
+  //   sustain length downstream of the onset);
+  // - persistent: the most downstream one, and only if it reaches to within sustain_length of
+  //   domain_end: the plug the plug model continues must persist to the DEM's end. A bed packed
+  //   under the hopper by its head, which loosens again downstream as the screw draws it out of
+  //   the intake, is then not taken for the plug's onset (docs/coupling.md §1).
+  enum class Onset { first, persistent };
+  Onset onset = Onset::first;
+  std::optional<double> domain_end;  // [m], for persistent; unset: the last bin's far edge
   double min_packing = 0.58;
   double min_coordination = 4.5;
   std::optional<double> min_pressure;     // [Pa]
@@ -81,9 +91,10 @@ struct TransitionResult {
   std::string describe() const;
 };
 
-// Per-window rule: the transition is the centre of the first bin i such that bins i..j (j >= i,
-// contiguous) all pass and their widths add up to at least the sustain length; a passing run cut
-// off by the end of the domain before that length does not count. Windows must share the bins
+// Per-window rule: the transition is the centre of the first bin i of a run of contiguous passing
+// bins i..j whose widths add up to at least the sustain length: the first such run (onset first)
+// or the last one if it ends within the sustain length of domain_end (onset persistent); a
+// passing run cut off by the end of the domain before that length does not count. Windows must share the bins
 // (same x and width). Throws std::invalid_argument for malformed profiles (lengths, ordering,
 // widths, differing bins) and when a criterion asks for a field a window does not have.
 TransitionResult detect_transition(const std::vector<AxialProfile>& windows,

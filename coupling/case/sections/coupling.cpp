@@ -96,6 +96,12 @@ SectionSpec coupling_section() {
                .doc = "Optional rigid-body criterion: std / |mean| of the down-channel velocity "
                       "at most this (theory-notes §5.3: 0.2). Left out: not applied.",
                .optional = true},
+              {"coupling.onset", ValueType::String, "-", std::string("persistent"),
+               Range::one_of({"persistent", "first"}),
+               "Which passing run is the plug's onset: persistent, the most downstream one and "
+               "only if it holds to within sustain_length of the DEM's end (the back-pressure "
+               "zone's upstream face, else screw.length); first, the most upstream one (a bed "
+               "packed under the hopper by its head then counts). docs/coupling.md §1."},
               {.key = "coupling.sustain_length",
                .type = ValueType::Real,
                .unit = "m",

@@ -162,5 +162,43 @@ TEST(Transition, OptionalCriteriaAndMalformedInput) {
   EXPECT_THROW(detect_transition({}, {}, kScale), std::invalid_argument);
 }
 
+// A bed packed under the hopper (turns 1-2.5 pass), loose from there, and a plug from 5 turns to
+// the end: the first rule takes the intake, the persistent rule the plug that reaches the end.
+TEST(Transition, PersistentOnsetIsThePlugThatHoldsToTheDomainsEnd) {
+  AxialProfile w = stepped(5.0 * kLead, "w");
+  for (int i = 0; i < kBins; ++i)
+    if (w.x[i] > 1.0 * kLead && w.x[i] < 2.5 * kLead) w.packing[i] = 0.60, w.coordination[i] = 4.8;
+  TransitionCriteria first;
+  first.onset = TransitionCriteria::Onset::first;
+  const auto a = detect_transition({w}, first, kScale);
+  ASSERT_TRUE(a.found);
+  EXPECT_NEAR(a.x, 1.0 * kLead + 0.5 * kWidth, 1e-12);  // the intake
+  TransitionCriteria persistent;
+  persistent.onset = TransitionCriteria::Onset::persistent;
+  const auto b = detect_transition({w}, persistent, kScale);
+  ASSERT_TRUE(b.found) << b.describe();
+  EXPECT_NEAR(b.x, 5.0 * kLead + 0.5 * kWidth, 1e-12);  // the plug's first bin
+
+  // The intake alone (nothing dense downstream): first finds it, persistent reports none.
+  AxialProfile intake = loose("intake");
+  for (int i = 0; i < kBins; ++i)
+    if (intake.x[i] > 1.0 * kLead && intake.x[i] < 2.5 * kLead)
+      intake.packing[i] = 0.60, intake.coordination[i] = 4.8;
+  EXPECT_TRUE(detect_transition({intake}, first, kScale).found);
+  EXPECT_FALSE(detect_transition({intake}, persistent, kScale).found);
+
+  // The plug need only reach within the sustain length of domain_end: bins past the DEM's end
+  // (here loose beyond 6.5 turns) do not break it; past that margin they do.
+  AxialProfile cut = stepped(5.0 * kLead, "cut");
+  for (int i = 0; i < kBins; ++i)
+    if (cut.x[i] > 6.5 * kLead) cut.packing[i] = 0.3, cut.coordination[i] = 2.0;
+  persistent.domain_end = 6.75 * kLead;  // the plug ends 1/4 turn short: within L/2
+  const auto c = detect_transition({cut}, persistent, kScale);
+  ASSERT_TRUE(c.found) << c.describe();
+  EXPECT_NEAR(c.x, 5.0 * kLead + 0.5 * kWidth, 1e-12);
+  persistent.domain_end = 7.0 * kLead + 1e-3;  // 1/2 turn + 1 mm short: out
+  EXPECT_FALSE(detect_transition({cut}, persistent, kScale).found);
+}
+
 }  // namespace
 }  // namespace fz::coupling
