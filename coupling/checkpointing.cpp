@@ -13,6 +13,8 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <toml++/toml.h>
 
 #include "coupling/extruder_scene.hpp"
 #include "coupling/output/output_dir.hpp"
@@ -43,8 +45,51 @@ auto required(const Map& m, const char* key, const fs::path& file) {
   return it->second;
 }
 
+// The keys that shape the walls a checkpoint's pellets and contacts sit against. A run from a
+// checkpoint made in another scene would restore pellets inside walls (or contacts with walls that
+// are not there), so a difference is refused by key, before restoring.
+constexpr const char* kSceneKeys[] = {
+    "barrel.diameter",  "screw.channel_depth", "screw.lead",      "screw.flight_thickness",
+    "screw.flight_thickness_kind", "screw.flights", "screw.length", "hopper.position",
+    "hopper.length",    "hopper.width",        "hopper.height"};
+
+void refuse_other_scene(const CheckpointData& data, const fs::path& file, const Case& c) {
+  toml::table saved;
+  try {
+    saved = toml::parse(data.meta.case_text);
+  } catch (const toml::parse_error&) {
+    return;  // no readable case in the file (not written by `feedzone run`): restore decides
+  }
+  std::string diff;
+  for (const char* key : kSceneKeys) {
+    if (!c.has(key)) continue;
+    const auto node = saved.at_path(key);
+    if (!node) continue;
+    std::string here, there;
+    bool same = true;
+    if (const auto v = node.value<double>()) {
+      const double now = c.real(key);
+      same = std::abs(now - *v) <= 1e-12 * std::max(std::abs(now), std::abs(*v));
+      here = fmt::format("{}", now), there = fmt::format("{}", *v);
+    } else if (const auto t = node.value<std::string>()) {
+      same = c.text(key) == *t;
+      here = c.text(key), there = *t;
+    }
+    if (!same)
+      diff += fmt::format("{}{} = {} in the checkpoint, {} in the case ({})",
+                          diff.empty() ? "" : "; ", key, there, here, c.where(key));
+  }
+  if (!diff.empty())
+    throw InputError({fmt::format(
+        "{}: the checkpoint was made in another scene: {}. A run from a checkpoint continues "
+        "its pellets against the same barrel, screw and hopper; make a pre-fill for this "
+        "geometry instead",
+        file.string(), diff)});
+}
+
 // Restores data into the scene, refusing what does not fit it.
 void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c) {
+  refuse_other_scene(data, file, c);
   const auto& st = data.state;
   if (data.meta.law != scene.law || st.contacts.law != scene.law)
     throw InputError({fmt::format(

@@ -355,5 +355,38 @@ TEST(Checkpoint, FromRefusesAnotherLawOrWallCountAndResumeRefusesAFinishedRun) {
   EXPECT_NE(r.err.find("no checkpoint to resume from"), std::string::npos) << r.err;
 }
 
+// A checkpoint of the extruder scene restored into another screw or hopper: refused by key, with
+// both values and where the case's comes from, before anything is restored or written.
+TEST(Checkpoint, FromRefusesAnotherScrewOrHopperByKey) {
+  if (!have_binary()) GTEST_SKIP() << "feedzone not built";
+  TempDir tmp;
+  const std::string demo = (fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml").string();
+  Result r = feedzone(tmp, "run " + demo +
+                               " --set run.duration=0.002 --set output.plots=false --out first");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Case c = Case::load(demo);
+  const double shorter = c.real("screw.length") - c.real("screw.lead");
+  r = feedzone(tmp, "run " + demo + " --from first/checkpoint.h5 --set run.duration=0.001 " +
+                        fmt::format("--set screw.length={} --set hopper.width=0.03 --out second",
+                                    shorter));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("first/checkpoint.h5: the checkpoint was made in another scene: "
+                       "screw.length = " + fmt::format("{}", c.real("screw.length")) +
+                       " in the checkpoint, " + fmt::format("{}", shorter) +
+                       " in the case (--set)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("hopper.width = " + fmt::format("{}", c.real("hopper.width")) +
+                       " in the checkpoint, 0.03 in the case (--set)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "second"));
+  // Friction and speed are not the scene: a run from the checkpoint with other ones goes ahead.
+  r = feedzone(tmp, "run " + demo + " --from first/checkpoint.h5 --set run.duration=0.001 "
+                    "--set screw.friction=0.3 --set kinematics.rpm=50 --set output.plots=false "
+                    "--out third");
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 }  // namespace
 }  // namespace fz::coupling
