@@ -16,9 +16,11 @@ SectionSpec run_section() {
               {"run.dt", ValueType::Real, "s", 0.0, Range::at_least(0),
                "Time step; 0 = automatic (dt_fraction times the shortest contact duration, from "
                "the stiffest spring k2 and the smallest mass)."},
-              {"run.dt_fraction", ValueType::Real, "", 0.05, Range::open_closed(0, 0.5),
+              {"run.dt_fraction", ValueType::Real, "", 0.1, Range::open_closed(0, 0.5),
                "Automatic time step as a fraction of the shortest contact duration pi sqrt(m_eff/k2) "
-               "(0.05 gives the seed's 1e-5 s for 3 mm HDPE at k1 = 375 N/m, e = 0.5)."},
+               "(0.1: 2.1e-5 s for 3 mm HDPE at k1 = 375 N/m, e = 0.5; 0.05 gives the seed's 1e-5 "
+               "s). 0.1 is the cheapest step within the tolerances of docs/speed-accuracy.md on the "
+               "seed's 100 rpm case (output -1.2 %, 53 % of the cost) and the demo."},
               {"run.allow_unstable_dt", ValueType::Boolean, "-", false, Range::any(),
                "Run even when dt exceeds the stable limit (otherwise such a dt is refused)."},
               {"run.seed", ValueType::Integer, "", std::int64_t{1}, Range::at_least(0),

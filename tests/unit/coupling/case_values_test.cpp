@@ -48,7 +48,7 @@ TEST(CaseValues, DefaultsAreResolved) {
   EXPECT_EQ(c.file(), file);
   EXPECT_EQ(c.real("run.duration"), 0.25);
   EXPECT_EQ(c.real("run.dt"), 0.0);
-  EXPECT_EQ(c.real("run.dt_fraction"), 0.05);
+  EXPECT_EQ(c.real("run.dt_fraction"), 0.1);
   EXPECT_FALSE(c.flag("run.allow_unstable_dt"));
   EXPECT_EQ(c.integer("run.seed"), 1);
   EXPECT_EQ(c.vec3("run.gravity"), fz::dem::Vec3(0, 0, -9.81));

@@ -206,7 +206,7 @@ TEST(Checkpoint, StoppedAndResumedRunEqualsUninterruptedBitForBit) {
 TEST(Checkpoint, ExtruderRunStoppedAndResumedEqualsUninterrupted) {
   TempDir tmp;
   const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
-  const std::vector<std::string> sets{"run.duration=0.03", "run.progress_interval=0.01",
+  const std::vector<std::string> sets{"run.duration=0.03", "run.dt=1e-5", "run.progress_interval=0.01",
                                       "output.checkpoint_interval=0.0117",
                                       "output.observe_every_deg=9"};
   const Case c = Case::load(case_file, sets);

@@ -30,6 +30,16 @@ std::string slurp(const fs::path& p) {
   return buf.str();
 }
 
+// The demo at the step these tests are written around, 1e-5 s (the shipped demo runs at the
+// recommended 2e-5 s): a copy in `tmp` with that one line changed.
+fs::path demo_at_1e5(const TempDir& tmp) {
+  std::string text = slurp(kDemo);
+  const auto at = text.find("\ndt = 2e-5");
+  EXPECT_NE(at, std::string::npos) << "cases/demo.toml no longer has dt = 2e-5";
+  if (at != std::string::npos) text.replace(at, 11, "\ndt = 1e-5");
+  return tmp.write("demo.toml", text);
+}
+
 std::string parse_error(const std::vector<std::string>& knobs,
                         const std::vector<std::string>& refs = {},
                         const std::vector<std::string>& sets = {}) {
@@ -198,8 +208,9 @@ TEST(StudyArgs, ErrorsNameTheArgument) {
 }
 
 TEST(StudyPlan, OneAtATimeAroundTheCaseAndIdenticalRunsShared) {
+  TempDir tmp;
   StudyOptions o;
-  o.case_file = kDemo;
+  o.case_file = demo_at_1e5(tmp);
   o.knobs = {"run.dt=1e-5,2e-5", "stiffness_scale=1,0.3", "turns=4,3", "threads=1,2"};
   o.sets = {"run.duration=0.1"};
   o.threads = 1;
@@ -256,7 +267,7 @@ int fake_run(const Case& c, const RunOptions& ro, int& calls) {
 TEST(Study, TablesRecommendationAndResume) {
   TempDir tmp;
   StudyOptions o;
-  o.case_file = kDemo;
+  o.case_file = demo_at_1e5(tmp);
   o.knobs = {"run.dt=1e-5,2e-5,4e-5", "neighbours.skin=0.3,0.15"};
   o.threads = 1;
   o.out_dir = tmp.path() / "study";
