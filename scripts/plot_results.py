@@ -15,7 +15,8 @@ DIR with results.h5 (a run folder): writes DIR/figures/*.png from whatever of th
 DIR with sweep.json (a sweep folder): writes DIR/sweep.png, output against the swept value, with
 the fits through the origin and with an intercept when sweep.json has them; and, when the runs'
 summary.json files carry transition_location_LD (a coupled case), DIR/transition.png: the
-transition location with its uncertainty against the swept value (e.g. back_pressure.pressure).
+transition location with its uncertainty against the swept value (e.g. back_pressure.pressure),
+with the re-detections of DIR/transition_*.csv (`feedzone transition DIR --set ... --csv`).
 
 Prints one line "figure: PATH" per figure written (feedzone plot reads them) and what it drew.
 Exit 2 when DIR holds neither results.h5 nor sweep.json.
@@ -410,6 +411,32 @@ def plot_transition_study(d, s):
         top = max([e for e in ends if not math.isnan(e)] + [q["y"] for q in found] + [0])
         ax.plot([q["x"] for q in none], [top if math.isnan(e) else e for e in ends], "v",
                 mfc="none", color="0.4", label="none inside the DEM domain (at its end)")
+    # Re-detections with other criteria (`feedzone transition SWEEP --set ... --csv
+    # SWEEP/transition_NAME.csv`), one marker series per file.
+    import csv as csvmod
+    import glob
+    for n, path in enumerate(sorted(glob.glob(os.path.join(d, "transition_*.csv")))):
+        def num(text):
+            try:
+                return float(text)
+            except (TypeError, ValueError):
+                return math.nan
+
+        pts = []
+        crit = ""
+        with open(path) as fh:
+            for row in csvmod.DictReader(fh):
+                sw = row.get("swept", "")
+                if "=" not in sw or not row.get("found") == "1":
+                    continue
+                pts.append((num(sw.split("=", 1)[1]), num(row["x_LD"]),
+                            num(row["uncertainty_LD"])))
+                crit = (f"packing ≥ {num(row['min_packing']):g}, Z ≥ "
+                        f"{num(row['min_coordination']):g}, {row['onset']}")
+        if pts:
+            ax.errorbar([q[0] for q in pts], [q[1] for q in pts], yerr=[q[2] for q in pts],
+                        fmt="s", mfc="none", capsize=3, color=f"C{4 + n}",
+                        label=f"re-detected: {crit}")
     ax.set_xlabel(key)
     ax.set_ylabel("transition location [L/D]")
     ax.set_title("(a) plug onset", fontsize="medium")

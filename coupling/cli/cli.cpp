@@ -17,6 +17,7 @@
 #include "coupling/checkpointing.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/plot_command.hpp"
+#include "coupling/transition_command.hpp"
 #include "coupling/run_case.hpp"
 #include "coupling/study_command.hpp"
 #include "coupling/sweep_command.hpp"
@@ -65,6 +66,8 @@ struct CommandArgs {
   bool no_plot = false;           // sweep, study --no-plot
   std::vector<std::string> knobs;       // study --knob KEY=v1,v2,...
   std::vector<std::string> references;  // study --reference KEY=v
+  std::vector<std::string> dirs;        // transition DIR...
+  std::string csv;                      // transition --csv FILE
 };
 
 struct Command {
@@ -258,6 +261,19 @@ void declare_plot(CLI::App& sub, CommandArgs& a) {
 }
 int run_plot(const CommandArgs& a) { return run_plot_command(a.dir); }
 
+void declare_transition(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("DIR", a.dirs, "Finished coupled run folders, or sweep folders (their runs)")
+      ->required();
+  sub.add_option("--set", a.sets, "Another criterion: coupling.key=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  sub.add_option("--csv", a.csv, "Also write the table to this CSV file");
+}
+int run_transition(const CommandArgs& a) {
+  std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
+  return run_transition_command(dirs, a.sets, a.csv);
+}
+
 // The one table of commands, in the order --help lists them.
 std::span<const Command> commands() {
   static const Command table[] = {
@@ -273,6 +289,9 @@ std::span<const Command> commands() {
      declare_study, run_study_cmd},
     {"plot", "Draw the figures of a run folder (results.h5) or a sweep folder (sweep.json)",
      declare_plot, run_plot},
+    {"transition",
+     "Detect the transition again on finished coupled runs, with other criteria (no DEM run)",
+     declare_transition, run_transition},
 #if FZ_HAVE_PLUG_COMMAND
     {"plug", "Run the plug model alone on a case", declare_plug, run_plug},
 #endif

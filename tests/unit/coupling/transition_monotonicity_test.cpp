@@ -20,6 +20,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/run_case.hpp"
+#include "coupling/transition_command.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {
@@ -41,6 +42,7 @@ std::string plug_column_case(double pressure) {
 }
 
 struct Located {
+  std::filesystem::path dir;
   double pressure = 0;
   std::optional<double> x_LD;  // nullopt: none inside the DEM domain
   double uncertainty_LD = 0;
@@ -59,6 +61,7 @@ Located locate(const TempDir& tmp, double pressure) {
   std::ifstream in(opt.out_dir / "summary.json");
   const json s = json::parse(in);
   Located l;
+  l.dir = opt.out_dir;
   l.pressure = pressure;
   if (s["transition_location_LD"].is_number()) {
     l.x_LD = s["transition_location_LD"].get<double>();
@@ -93,6 +96,22 @@ TEST(TransitionMonotonicity, HigherBackPressureNeverMovesThePlugDownstream) {
           << runs[j].pressure << " Pa puts the transition downstream of " << runs[i].pressure
           << " Pa beyond their uncertainties";
     }
+
+  // `feedzone transition` on the finished runs: the same criteria give the run's own answer from
+  // what results.h5 and the checkpoint keep; a stricter coordination finds no plug anywhere.
+  for (const auto& r : runs) {
+    const auto same = redetect_transitions({r.dir}, {});
+    ASSERT_EQ(same.size(), 1u);
+    EXPECT_EQ(same[0].result.found, r.x_LD.has_value()) << r.pressure;
+    if (r.x_LD) {
+      EXPECT_NEAR(same[0].result.x_over_d, *r.x_LD, 1e-12) << r.pressure;
+      EXPECT_NEAR(same[0].result.uncertainty_x_over_d, r.uncertainty_LD, 1e-12) << r.pressure;
+    }
+    EXPECT_NEAR(same[0].result.max_coordination, r.max_coordination, 1e-12);
+    const auto strict = redetect_transitions({r.dir}, {"coupling.min_coordination=7"});
+    EXPECT_FALSE(strict[0].result.found) << r.pressure;
+  }
+  EXPECT_THROW(redetect_transitions({runs[0].dir}, {"contact.friction=0.5"}), InputError);
 }
 
 }  // namespace
