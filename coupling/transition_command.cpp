@@ -170,20 +170,21 @@ int run_transition_command(const std::vector<fs::path>& dirs,
   std::string table =
       "folder,swept,found,x_m,x_LD,uncertainty_LD,turns,windows_found,windows,max_packing,"
       "max_packing_x_m,max_coordination,max_coordination_x_m,min_packing,min_coordination,"
-      "sustain_length_m,onset\n";
+      "sustain_length_m,onset,windows_required\n";
   for (const auto& r : rows) {
     const auto& t = r.result;
     std::cout << r.folder.string() << (r.swept.empty() ? "" : " (" + r.swept + ")") << ": "
               << t.describe() << "\n";
     table += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.folder.string(), r.swept,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.folder.string(), r.swept,
         t.found ? 1 : 0, t.found ? csv_number(t.x) : "", t.found ? csv_number(t.x_over_d) : "",
         t.found ? csv_number(t.uncertainty_x_over_d) : "", t.found ? csv_number(t.turns) : "",
         t.windows_found, t.windows, csv_number(t.max_packing), csv_number(t.max_packing_x),
         csv_number(t.max_coordination), csv_number(t.max_coordination_x),
         csv_number(r.criteria.min_packing), csv_number(r.criteria.min_coordination),
         csv_number(t.sustain_length),
-        r.criteria.onset == TransitionCriteria::Onset::first ? "first" : "persistent");
+        r.criteria.onset == TransitionCriteria::Onset::first ? "first" : "persistent",
+        r.criteria.windows_required == 0 ? t.windows : r.criteria.windows_required);
   }
   if (!csv.empty()) {
     const fs::path tmp = fs::path(csv.string() + ".tmp");

@@ -432,7 +432,8 @@ def plot_transition_study(d, s):
                 pts.append((num(sw.split("=", 1)[1]), num(row["x_LD"]),
                             num(row["uncertainty_LD"])))
                 crit = (f"packing ≥ {num(row['min_packing']):g}, Z ≥ "
-                        f"{num(row['min_coordination']):g}, {row['onset']}")
+                        f"{num(row['min_coordination']):g}, {row['onset']}, "
+                        f"{row.get('windows_required', '?')} of {row['windows']} windows")
         if pts:
             ax.errorbar([q[0] for q in pts], [q[1] for q in pts], yerr=[q[2] for q in pts],
                         fmt="s", mfc="none", capsize=3, color=f"C{4 + n}",
@@ -440,7 +441,7 @@ def plot_transition_study(d, s):
     ax.set_xlabel(key)
     ax.set_ylabel("transition location [L/D]")
     ax.set_title("(a) plug onset", fontsize="medium")
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="x-small", loc="best", framealpha=0.8)
     ax = axes[1]
     ax.plot([q["x"] for q in rows], [q["G"] for q in rows], "s-", color="C0")
     ax.set_xlabel(key)
