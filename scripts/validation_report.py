@@ -2,7 +2,8 @@
 """The validation report against the seed paper (issue 7), from the Table 3 run folders.
 
 usage: scripts/validation_report.py RUNS_DIR [--plug PLUG_DIR] [--plug-dem PLUG_DEM_DIR]
-                                    [--plug-dem-density RHO] [--settle SETTLE_DIR] [--out docs]
+                                    [--plug-dem-density RHO] [--settle SETTLE_DIR]
+                                    [--prefill PREFILL.h5] [--out docs]
 
 RUNS_DIR holds run1 .. run7 (scripts/seed_table3.sh); runs not finished are listed as missing.
 PLUG_DIR: a `feedzone plug cases/seed/plug-table2.toml` folder (the plug model's open discharge for
@@ -12,6 +13,7 @@ pre-fill settled longer (scripts/seed_settle_sensitivity.sh), compared interval 
 run5's start: the sensitivity to the settling threshold. Needs python3-matplotlib python3-h5py.
 """
 import argparse
+import glob
 import json
 import math
 import os
@@ -76,6 +78,118 @@ def plug_value(folder):
     return od.get("specific_output_kg_per_h_per_rpm", s.get("specific_output_kg_per_h_per_rpm"))
 
 
+# ---- Packing at the seed's flow times (Figs 14, 15) from the run's snapshots ----
+# The observers' profiles are averages over the averaging window; the seed shows the packing at
+# several flow times. Pellet centres of a snapshot (and of the pre-fill for t = 0) are binned in
+# the helical channel: the flight's helix offset c comes from the snapshot's own flight triangles
+# (x - b theta over their vertices), u = (x - b theta - c) mod L is the axial distance from the
+# band's centre, the channel's centre line is at x_c = x - u + L/2, xi = 1 at the pushing flank
+# (u = a/2) and 0 at the trailing one (u = L - a/2), as dem/observers/helical_coordinates.hpp.
+# Each pellet counts whole in the bin of its centre (the observers split it exactly); bins as the
+# observers': 0.30 rad of the channel along it, ten across it over one whole turn at 2.5 L/D.
+SEED_GEOMETRY = dict(Rb=0.0254, Rr=0.01524, L=0.0508, e=0.00508)
+
+
+def helix_offset(f, b, L):
+    names = [n.decode() if isinstance(n, bytes) else n for n in f["walls/names"][:]]
+    k = names.index("flights")
+    idx = np.unique(f["walls/cells"][:][f["walls/wall"][:] == k].ravel())
+    p = f["walls/points"][:][idx]
+    q = 2 * math.pi * ((p[:, 0] - b * np.arctan2(p[:, 2], p[:, 1])) % L) / L
+    return (math.atan2(np.sin(q).mean(), np.cos(q).mean()) % (2 * math.pi)) * L / (2 * math.pi)
+
+
+def snapshot_packing(positions, radii, c, g):
+    Rb, Rr, L = g["Rb"], g["Rr"], g["L"]
+    b = L / (2 * math.pi)
+    rm = 0.5 * (Rb + Rr)
+    a = g["e"] * math.sqrt(rm * rm + b * b) / rm  # axial flight thickness
+    W = L - a
+    r = np.hypot(positions[:, 1], positions[:, 2])
+    keep = (r >= Rr) & (r <= Rb)
+    x, th, vol = positions[keep, 0], np.arctan2(positions[keep, 2], positions[keep, 1]), \
+        4 / 3 * math.pi * radii[keep] ** 3
+    u = (x - b * th - c) % L
+    xc = x - u + L / 2
+    xi = 1 - (u - a / 2) / W
+    ring = 0.5 * (Rb * Rb - Rr * Rr)
+    dx = b * 0.30  # 0.30 rad along the channel
+    edges = np.arange(0, 7 * L + dx, dx)
+    along = np.histogram(xc, bins=edges, weights=vol)[0] / (W * 0.30 * ring)
+    x0 = 2.5 * 2 * Rb
+    sel = np.abs(xc - x0) <= L / 2
+    across = np.histogram(xi[sel], bins=np.linspace(0, 1, 11), weights=vol[sel])[0] / (
+        W / 10 * 2 * math.pi * ring)
+    return 0.5 * (edges[1:] + edges[:-1]) / (2 * Rb), along, np.linspace(0.05, 0.95, 10), across
+
+
+def flow_time_packing(run5, prefill, figdir, P):
+    """Figs 14 and 15 at the flow times the run holds: the pre-fill (t = 0) and the snapshots."""
+    snaps = sorted(glob.glob(os.path.join(run5["folder"], "snapshots", "snapshot_*.h5")))
+    if not snaps:
+        return
+    g = SEED_GEOMETRY
+    b = g["L"] / (2 * math.pi)
+    with h5py.File(snaps[0], "r") as f:
+        c0, t0 = helix_offset(f, b, g["L"]), float(f.attrs["time_s"])
+    start = float(run5["h5"]["time_series/time_s"][0])
+    states = []
+    if prefill and os.path.exists(prefill):
+        with h5py.File(prefill, "r") as f:
+            # the screw stands where the first snapshot has it, less the turns in between
+            turns = (t0 - start) * run5["summary"]["screw_speed_rpm"] / 60
+            shift = (turns - round(turns)) * g["L"]  # whole turns bring the helix back
+            states.append((0.0, f["particles/x"][:], f["particles/radius"][:], (c0 - shift) % g["L"]))
+    for sp in snaps:
+        with h5py.File(sp, "r") as f:
+            states.append((float(f.attrs["time_s"]) - start, f["pellets/position"][:],
+                           f["pellets/radius"][:], helix_offset(f, b, g["L"])))
+    fig1, ax1 = plt.subplots(figsize=(5, 3.6))
+    fig2, ax2 = plt.subplots(figsize=(6, 3.6))
+    lines = []
+    for t, x, rad, c in states:
+        xa, pa, xi, pc = snapshot_packing(x, rad, c, g)
+        ax1.plot(xi, pc, "-o", ms=3, label=f"t = {t:.2f} s")
+        ax2.plot(xa, pa, "-", lw=1, label=f"t = {t:.2f} s")
+        m = (xa > 2) & (xa < 6.5) & (pa > 0)
+        lines.append(f"t = {t:.2f} s: across at 2.5 L/D {pc.min():.2f}–{pc.max():.2f} (core "
+                     f"{pc[3:7].mean():.2f}, flights {pc[0]:.2f} / {pc[-1]:.2f}); along 2–6.5 L/D "
+                     f"{pa[m].min():.2f}–{pa[m].max():.2f}, mean {pa[m].mean():.2f}")
+    ax1.set_xlabel("across the channel: 0 trailing flight, 1 pushing flight")
+    ax1.set_ylabel("packing fraction at 2.5 L/D (one turn)")
+    ax1.legend(fontsize=7)
+    fig1.tight_layout()
+    fig1.savefig(os.path.join(figdir, "fig14_packing_across_flow_times.png"), dpi=150)
+    ax2.set_xlabel("channel centre line [L/D]")
+    ax2.set_ylabel("packing fraction, 100 rpm")
+    ax2.legend(fontsize=7)
+    fig2.tight_layout()
+    fig2.savefig(os.path.join(figdir, "fig15_packing_along_flow_times.png"), dpi=150)
+    plt.close(fig1)
+    plt.close(fig2)
+    P("At the flow times the 100 rpm run holds (the pre-fill and its snapshots; pellet centres "
+      "binned, see the script): ")
+    P("")
+    for ln in lines:
+        P("- " + ln)
+    P("")
+    P("![packing across, flow times](figures/validation/fig14_packing_across_flow_times.png)")
+    P("")
+    P("![packing along, flow times](figures/validation/fig15_packing_along_flow_times.png)")
+    P("")
+    P("The seed (Figs 14, 15, at 0, 2.55 and 4.95 s): small variations across at rest, then a "
+      "maximum at the channel core, non-symmetrical towards the flights, rising with time; along "
+      "the channel no fluctuations under the hopper, then cyclic ones at the screw's frequency "
+      "(peaks at the bottom of the channel) between about 0.5 and 0.7, the channel less filled "
+      "towards the discharge. Our flow times are shorter (the run is 1.2 s). Ours: the core "
+      "denser than the flanks, the trailing side loosest (the bins next to each flight count "
+      "pellet centres, which keep a radius from the flight: biased low there); along the channel "
+      "flat at 0.55–0.60 under and after the hopper to about 4 L/D, then one deep minimum per "
+      "turn (the empty top of a partly filled channel) and the bed thinning towards the "
+      "discharge.")
+    P("")
+
+
 def settle_row(settle_dir, run5):
     """The settling threshold's sensitivity: the 90-degree outputs of a 100 rpm run from the
     pre-fill settled longer against run5's first intervals (the same start but for the settling)."""
@@ -110,6 +224,7 @@ def main():
     ap.add_argument("--plug-dem")
     ap.add_argument("--plug-dem-density", default="?", help="the bulk density of --plug-dem, for the table")
     ap.add_argument("--settle", help="a 100 rpm run from a longer-settled pre-fill (sensitivity)")
+    ap.add_argument("--prefill", help="the pre-fill checkpoint (t = 0 of the flow-time packing)")
     ap.add_argument("--out", default="docs")
     a = ap.parse_args()
     figdir = os.path.join(a.out, "figures", "validation")
@@ -129,6 +244,8 @@ def main():
         cmd += f" --plug-dem PLUG_DEM --plug-dem-density {a.plug_dem_density}"
     if a.settle:
         cmd += " --settle SETTLE"
+    if a.prefill:
+        cmd += " --prefill PREFILL.h5"
     cmd += " --out docs"
     P("Generated by `" + cmd + "` (RUNS = the `SHORT=1 scripts/seed_table3.sh PREFILL.h5 RUNS` "
       "folder; PLUG = `feedzone plug cases/seed/plug-table2.toml --out PLUG`, PLUG_DEM the same with "
@@ -324,6 +441,8 @@ def main():
           f"{pk[near].mean():.3f} around the flow section (4–5 L/D) "
           f"(seed: 0.5–0.7 along the channel, the bed less filled towards the discharge).")
     P("")
+    if done.get(5):
+        flow_time_packing(done[5], a.prefill, figdir, P)
     P("## Reading")
     P("")
     if len(xs) >= 2:
