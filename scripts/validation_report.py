@@ -190,6 +190,47 @@ def flow_time_packing(run5, prefill, figdir, P):
     P("")
 
 
+def across_velocity_by_depth(run5):
+    """The down-channel velocity across the channel from the run's last snapshot, split into the
+    root and barrel halves of the depth, lab and screw frame (helical_coordinates.hpp: e_l =
+    (b e_x + r e_theta)/N, screw frame v - omega e_x x, omega = -2 pi rpm/60): whether the seed's
+    sign change between the flights hides at one depth. Five bins across, one turn at 2.5 L/D."""
+    snaps = sorted(glob.glob(os.path.join(run5["folder"], "snapshots", "snapshot_*.h5")))
+    if not snaps:
+        return []
+    g = SEED_GEOMETRY
+    Rb, Rr, L = g["Rb"], g["Rr"], g["L"]
+    b = L / (2 * math.pi)
+    rm = 0.5 * (Rb + Rr)
+    a = g["e"] * math.sqrt(rm * rm + b * b) / rm
+    W = L - a
+    om = -2 * math.pi * run5["summary"]["screw_speed_rpm"] / 60
+    with h5py.File(snaps[-1], "r") as f:
+        c = helix_offset(f, b, L)
+        x, v, t = f["pellets/position"][:], f["pellets/velocity"][:], float(f.attrs["time_s"])
+    r = np.hypot(x[:, 1], x[:, 2])
+    th = np.arctan2(x[:, 2], x[:, 1])
+    keep = (r >= Rr) & (r <= Rb)
+    x, v, r, th = x[keep], v[keep], r[keep], th[keep]
+    u = (x[:, 0] - b * th - c) % L
+    xc, xi = x[:, 0] - u + L / 2, 1 - (u - a / 2) / W
+    n = np.sqrt(b * b + r * r)
+    lab = (b * v[:, 0] + r * (-np.sin(th) * v[:, 1] + np.cos(th) * v[:, 2])) / n
+    screw = lab - om * r * r / n
+    sel = np.abs(xc - 2.5 * 2 * Rb) <= L / 2
+    out = []
+    start = float(run5["h5"]["time_series/time_s"][0])
+    for lo, hi, name in ((0, 0.5, "root half"), (0.5, 1.0, "barrel half")):
+        m = sel & (r - Rr >= lo * (Rb - Rr)) & (r - Rr < hi * (Rb - Rr))
+        k = np.minimum((xi[m] * 5).astype(int), 4)
+        fl = [lab[m][k == i].mean() for i in range(5)]
+        fs = [screw[m][k == i].mean() for i in range(5)]
+        out.append(f"{name} of the depth ({int(m.sum())} pellets, t = {t - start:.2f} s): lab "
+                   + ", ".join(f"{q:+.3f}" for q in fl) + "; screw frame "
+                   + ", ".join(f"{q:+.3f}" for q in fs) + " m/s (trailing → pushing)")
+    return out
+
+
 def settle_row(settle_dir, run5):
     """The settling threshold's sensitivity: the 90-degree outputs of a 100 rpm run from the
     pre-fill settled longer against run5's first intervals (the same start but for the settling)."""
@@ -395,6 +436,9 @@ def main():
               f"trailing to the pushing flight, {100 * gap / np.mean(vd):+.0f} % of its mean; it is lowest "
               "next to both flights (their friction) and highest in the middle: a plug-like profile.")
             P("")
+            for ln in across_velocity_by_depth(r):
+                P("- Down-channel velocity across the channel, " + ln)
+            P("")
             P("The seed: down-channel positive near the pushing flight and negative near the trailing one, "
               "positive on average, \"a significant gradient from the trailing to the pushing flight, with a nil "
               "velocity at the centre\" (its conclusions); cross-channel positive. It does not say in which "
@@ -466,8 +510,9 @@ def main():
     if missing:
         P(f"- Not run yet: {', '.join(missing)} (`SHORT=1 RUNS=\"1 2 3\" scripts/seed_table3.sh PREFILL.h5 DIR`).")
     P("- Across the channel at 2.5 L/D the down-channel velocity does not change sign between the flights "
-      "in either frame, unlike the seed's Fig 11; the seed does not state its frame or its averaging, and "
-      "this is open.")
+      "in either frame, over the window or in the last snapshot, in the root or the barrel half of the "
+      "depth, unlike the seed's Fig 11; the seed does not state its frame or its averaging, and this is "
+      "open.")
     P("")
     P("## What the paper does not give: our choices")
     P("")
