@@ -185,6 +185,17 @@ void declare_bench(CLI::App& sub, CommandArgs&) {
 int run_bench(const CommandArgs& a) { return run_bench_command(a.rest); }
 #endif
 
+// The options of a batch of runs (sweep, study): where they start from, threads, the folder.
+void add_batch_options(CLI::App& sub, CommandArgs& a, const std::string& threads_help,
+                       const std::string& out_help, const std::string& figure) {
+  sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
+      ->type_name("FILE.h5");
+  sub.add_option("--threads", a.threads, threads_help)->check(CLI::NonNegativeNumber);
+  sub.add_option("--out", a.out, out_help)->required();
+  sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
+  sub.add_flag("--no-plot", a.no_plot, "Do not draw " + figure);
+}
+
 void declare_sweep(CLI::App& sub, CommandArgs& a) {
   add_case(sub, a);
   sub.add_option("--set", a.sets,
@@ -192,14 +203,8 @@ void declare_sweep(CLI::App& sub, CommandArgs& a) {
                  "product of the swept keys; a single value applies to every run)")
       ->allow_extra_args(false)
       ->type_name("KEY=V1,V2,...");
-  sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
-      ->type_name("FILE.h5");
-  sub.add_option("--threads", a.threads, "OpenMP threads per run (0 = the runtime's default)")
-      ->check(CLI::NonNegativeNumber);
-  sub.add_option("--out", a.out, "Sweep folder: one run folder per value, sweep.csv, sweep.json")
-      ->required();
-  sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
-  sub.add_flag("--no-plot", a.no_plot, "Do not draw sweep.png");
+  add_batch_options(sub, a, "OpenMP threads per run (0 = the runtime's default)",
+                    "Sweep folder: one run folder per value, sweep.csv, sweep.json", "sweep.png");
 }
 int run_sweep_cmd(const CommandArgs& a) {
   SweepOptions opt;
@@ -229,17 +234,11 @@ void declare_study(CLI::App& sub, CommandArgs& a) {
   sub.add_option("--set", a.sets, "Override a key in every run: section.key=value (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
-      ->type_name("FILE.h5");
-  sub.add_option("--threads", a.threads,
-                 "OpenMP threads per run, but for the threads knob (0 = the runtime's default)")
-      ->check(CLI::NonNegativeNumber);
-  sub.add_option("--out", a.out,
-                 "Study folder: one run folder per distinct run, study.csv, study.json, study.md, "
-                 "pareto.png")
-      ->required();
-  sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
-  sub.add_flag("--no-plot", a.no_plot, "Do not draw pareto.png");
+  add_batch_options(sub, a,
+                    "OpenMP threads per run, but for the threads knob (0 = the runtime's default)",
+                    "Study folder: one run folder per distinct run, study.csv, study.json, "
+                    "study.md, pareto.png",
+                    "pareto.png");
 }
 int run_study_cmd(const CommandArgs& a) {
   StudyOptions opt;
