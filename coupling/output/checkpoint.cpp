@@ -27,27 +27,9 @@ constexpr const char* kFormat = "feedzone-checkpoint";
 
 static_assert(sizeof(dem::Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
-template <class T>
-hid_t native_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
-  else static_assert(sizeof(T) == 0, "no HDF5 type for T");
-}
-
-template <class T>
-hid_t file_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_STD_U64LE;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_STD_I64LE;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_STD_U32LE;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_STD_I32LE;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_STD_U8LE;
-  else static_assert(sizeof(T) == 0, "no HDF5 type for T");
-}
+using h5::file_type;
+using h5::native_type;
+using h5::string_type;
 
 // ---------------------------------------------------------------------------------------------
 // Writing. Every failure throws CheckpointError naming what could not be written.
@@ -67,19 +49,8 @@ class Writer {
   }
 
   template <class T>
-  void attr(hid_t loc, const char* name, T value) const {
-    h5::Space space(H5Screate(H5S_SCALAR));
-    h5::Attr a(H5Acreate2(loc, name, file_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-    if (!a || H5Awrite(a.get(), native_type<T>(), &value) < 0)
-      fail(fmt::format("attribute {}", name));
-  }
-
-  void attr(hid_t loc, const char* name, const std::string& value) const {
-    h5::Type t(string_type(value.size()));
-    h5::Space space(H5Screate(H5S_SCALAR));
-    h5::Attr a(H5Acreate2(loc, name, t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-    if (!a || H5Awrite(a.get(), t.get(), value.empty() ? "" : value.data()) < 0)
-      fail(fmt::format("attribute {}", name));
+  void attr(hid_t loc, const char* name, const T& value) const {
+    if (!h5::write_attr(loc, name, value)) fail(fmt::format("attribute {}", name));
   }
 
   // A rows x cols dataset (cols == 0: one-dimensional) of T, with a "units" attribute.
@@ -146,14 +117,6 @@ class Writer {
     h5::Dataset d(H5Dcreate2(loc, name, t.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
     if (!d || (n > 0 && H5Dwrite(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
       fail(fmt::format("dataset {}", name));
-  }
-
-  static hid_t string_type(std::size_t len) {
-    const hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, std::max<std::size_t>(1, len));
-    H5Tset_strpad(t, H5T_STR_NULLPAD);
-    H5Tset_cset(t, H5T_CSET_UTF8);
-    return t;
   }
 
   fs::path file_;

@@ -1,10 +1,16 @@
 // RAII for HDF5 C API identifiers (files, groups, datasets, dataspaces, types, property lists,
 // attributes): each Handle closes its id with the matching H5?close when it goes out of scope.
 // And ErrorSilencer, which turns off HDF5's automatic error printing for a scope: feedzone
-// reports HDF5 failures itself, in one message naming the file.
+// reports HDF5 failures itself, in one message naming the file. And what the writers of
+// checkpoints and results share: the file and memory types of a C++ type, the UTF-8 string type,
+// scalar attributes.
 #pragma once
 #include <hdf5.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <type_traits>
 #include <utility>
 
 namespace fz::coupling::h5 {
@@ -62,5 +68,50 @@ class ErrorSilencer {
   H5E_auto2_t func_ = nullptr;
   void* data_ = nullptr;
 };
+
+// The memory (native) and the file (little-endian) type of T.
+template <class T>
+hid_t native_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
+  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else static_assert(sizeof(T) == 0, "no HDF5 type for T");
+}
+template <class T>
+hid_t file_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
+  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_STD_U64LE;
+  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_STD_I64LE;
+  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_STD_U32LE;
+  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_STD_I32LE;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_STD_U8LE;
+  else static_assert(sizeof(T) == 0, "no HDF5 type for T");
+}
+
+// A fixed-length, null-padded UTF-8 string type of len bytes (at least 1); the caller owns it.
+inline hid_t string_type(std::size_t len) {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, std::max<std::size_t>(1, len));
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+// A scalar attribute on loc; false when it could not be created or written.
+template <class T>
+bool write_attr(hid_t loc, const char* name, T value) {
+  Space space(H5Screate(H5S_SCALAR));
+  Attr a(H5Acreate2(loc, name, file_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  return a && H5Awrite(a.get(), native_type<T>(), &value) >= 0;
+}
+inline bool write_attr(hid_t loc, const char* name, const std::string& value) {
+  Type t(string_type(value.size()));
+  Space space(H5Screate(H5S_SCALAR));
+  Attr a(H5Acreate2(loc, name, t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  return a && H5Awrite(a.get(), t.get(), value.empty() ? "" : value.data()) >= 0;
+}
 
 }  // namespace fz::coupling::h5

@@ -76,33 +76,9 @@ class Writer {
     throw ResultsError(fmt::format("{}: cannot write the results: {}", file_.string(), what));
   }
 
-  static hid_t string_type(std::size_t len) {
-    const hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, std::max<std::size_t>(1, len));
-    H5Tset_strpad(t, H5T_STR_NULLPAD);
-    H5Tset_cset(t, H5T_CSET_UTF8);
-    return t;
-  }
-
-  void attr(hid_t loc, const std::string& name, const std::string& value) const {
-    h5::Type t(string_type(value.size()));
-    h5::Space space(H5Screate(H5S_SCALAR));
-    h5::Attr a(H5Acreate2(loc, name.c_str(), t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-    if (!a || H5Awrite(a.get(), t.get(), value.empty() ? "" : value.data()) < 0)
-      fail(fmt::format("attribute {}", name));
-  }
-  void attr(hid_t loc, const std::string& name, double value) const {
-    h5::Space space(H5Screate(H5S_SCALAR));
-    h5::Attr a(
-        H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-    if (!a || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value) < 0)
-      fail(fmt::format("attribute {}", name));
-  }
-  void attr(hid_t loc, const std::string& name, std::int64_t value) const {
-    h5::Space space(H5Screate(H5S_SCALAR));
-    h5::Attr a(H5Acreate2(loc, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-    if (!a || H5Awrite(a.get(), H5T_NATIVE_INT64, &value) < 0)
-      fail(fmt::format("attribute {}", name));
+  template <class T>
+  void attr(hid_t loc, const std::string& name, const T& value) const {
+    if (!h5::write_attr(loc, name.c_str(), value)) fail(fmt::format("attribute {}", name));
   }
 
   // The group of a table, created with its missing parents; the root for "/" or "".
@@ -156,7 +132,7 @@ class Writer {
       std::vector<char> buf(len * n, '\0');
       for (std::size_t k = 0; k < n; ++k)
         std::memcpy(&buf[k * len], c.strings[k].data(), c.strings[k].size());
-      h5::Type t(string_type(len));
+      h5::Type t(h5::string_type(len));
       h5::Dataset d(H5Dcreate2(loc, c.name.c_str(), t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
                                H5P_DEFAULT));
       if (!d) fail(fmt::format("cannot create dataset {} (a second column of that name?)", where));
