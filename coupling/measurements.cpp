@@ -181,7 +181,11 @@ void Measurements::set_folder(const std::filesystem::path& run_folder, std::uint
 }
 
 double Measurements::phase(double turned, double idle) const {
-  return turned / every_rad_ + idle / interval_s_;
+  // The rotation and the idle time are sums over steps: a boundary that a step ends on exactly
+  // (90 degrees after 15,000 steps) comes out a rounding short of it. The slack (1e-6 of an
+  // interval, far below one step's share) puts that observation on the step that reaches the
+  // boundary, and keeps the last one of a run whose length is a whole number of intervals.
+  return turned / every_rad_ + idle / interval_s_ + 1e-6;
 }
 
 void Measurements::before_step(dem::System& sys, double turn) {
@@ -221,6 +225,8 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
   const auto& p = sys.particles();
   const std::size_t n = p.size();
   const double t = sys.time();
+  // In the averaging window: from window_start_, less a step's rounding of the summed time.
+  const bool in_window = t >= window_start_ - 0.5 * sys.settings().dt;
   const auto& rec = sys.contact_record();
   const bool have_contacts = rec.valid && rec.step == sys.steps();
 
@@ -241,7 +247,7 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
     flow_mass_prev_ = r.mass_beyond;
     flow_time_prev_ = t;
     flow_prev_valid_ = true;
-    if (t >= window_start_) {
+    if (in_window) {
       if (!window_open_) {
         window_open_ = true;
         window_mass0_ = r.mass_beyond;
@@ -278,7 +284,7 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
     for (std::size_t i = 0; i < n; ++i) z[i] = c.pairs[i] + c.walls[i];
     const auto dist = dem::coordination_distribution(c, kMaxCoordination, true);
     if (coord_start_.empty()) coord_start_ = dist;
-    if (t >= window_start_ && !dist.empty()) {
+    if (in_window && !dist.empty()) {
       coord_window_ = sum_vectors(coord_window_, dist);
       ++coord_window_n_;
     }
@@ -317,7 +323,7 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
     const auto d = per_turn_->result();
     const auto& pk = d.column("packing_fraction").values;
     for (std::size_t k = 0; k < turns_; ++k) packing_by_turn_.push_back(k < pk.size() ? pk[k] : 0.0);
-    if (t >= window_start_) {
+    if (in_window) {
       along_->observe(obs);
       across_->observe(obs);
       if (window_obs_ > 0) {

@@ -388,5 +388,25 @@ TEST(Checkpoint, FromRefusesAnotherScrewOrHopperByKey) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// The observation schedule at exact coincidences: the demo for 0.45 s is three 90-degree
+// intervals at 100 rpm, and an averaging window from 1/3 of the run starts on the first of them.
+// The summed rotation and time come out a rounding short of 0.15, 0.30, 0.45 s; the schedule must
+// still observe on those steps (not one step late, and not lose the last one) and open the
+// window on the first: two whole intervals in the window.
+TEST(Checkpoint, ObservationsFallOnWholeIntervalsAndTheWindowOpensOnOne) {
+  TempDir tmp;
+  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const Case c = Case::load(case_file, {"run.duration=0.45", "output.plots=false",
+                                        "output.average_start_fraction=0.3333333333333333",
+                                        "output.flow_section_LD=1.0"});
+  const fs::path out = tmp.path() / "edge";
+  ASSERT_EQ(run_case(c, options(out, case_file)), 0);
+  const auto s = summary(out);
+  EXPECT_EQ(s["measurements"]["observations"], 4);  // the first step, 0.15, 0.30, 0.45 s
+  EXPECT_EQ(s["mass_flow_intervals"], 2);
+  EXPECT_NEAR(s["mass_flow_window"]["start_s"].get<double>(), 0.15, 1e-9);
+  EXPECT_NEAR(s["mass_flow_window"]["end_s"].get<double>(), 0.45, 1e-9);
+}
+
 }  // namespace
 }  // namespace fz::coupling
