@@ -231,6 +231,27 @@ def across_velocity_by_depth(run5):
     return out
 
 
+def window_from_series(run):
+    """The averaging window's output again from the run's time series: every observation from
+    the window's start less half a step (the schedule of coupling/measurements.cpp since the
+    rounding fix), the net mass through the section over that span, and the spread of the
+    whole intervals in it."""
+    h, s = run["h5"], run["summary"]
+    t = h.get("time_series/time_s")
+    m = h.get("time_series/mass_beyond_section_kg")
+    start = (s.get("measurements") or {}).get("window_start_s")
+    if t is None or m is None or start is None:
+        return None
+    sel = t >= start - 0.5 * s.get("dt_s", 0)
+    tt, mm = t[sel], m[sel]
+    if len(tt) < 2:
+        return None
+    rates = np.diff(mm) / np.diff(tt) * 3600
+    return dict(mean=float((mm[-1] - mm[0]) / (tt[-1] - tt[0]) * 3600),
+                sd=float(np.std(rates, ddof=1)) if len(rates) > 1 else 0.0,
+                intervals=len(rates), start=float(tt[0]), end=float(tt[-1]))
+
+
 def settle_row(settle_dir, run5):
     """The settling threshold's sensitivity: the 90-degree outputs of a 100 rpm run from the
     pre-fill settled longer against run5's first intervals (the same start but for the settling)."""
@@ -300,7 +321,7 @@ def main():
     P("")
     P("| run | rpm | seed flow time [s] | ours [s] | window [s] | output at 4.5 L/D [kg/h] | spread (sd of 90° intervals) [kg/h] | intervals | wall [s] | particle-steps/s |")
     P("|---|---|---|---|---|---|---|---|---|---|")
-    xs, ys, sds, too_short = [], [], [], []
+    xs, ys, sds, too_short, recomputed = [], [], [], [], []
     for k, (rpm, t) in SEED_TABLE3.items():
         r = runs[k]
         if not r:
@@ -309,6 +330,15 @@ def main():
         s = r["summary"]
         w = s.get("mass_flow_window", {})
         q = s.get("mass_flow_kg_per_h", float("nan"))
+        again = window_from_series(r)
+        if again and again["intervals"] > s.get("mass_flow_intervals", 0):
+            # a run made before the observation-schedule fix lost whole intervals to rounding
+            recomputed.append(f"{rpm} rpm ({s.get('mass_flow_intervals', 0)} → {again['intervals']} "
+                              f"intervals, {q:.2f} → {again['mean']:.2f} kg/h)")
+            s = dict(s, mass_flow_kg_per_h=again["mean"], mass_flow_std_kg_per_h=again["sd"],
+                     mass_flow_intervals=again["intervals"])
+            w = {"start_s": again["start"], "end_s": again["end"]}
+            q = again["mean"]
         P(f"| {k} | {rpm} | {t} | {s.get('simulated_seconds', 0) - r['h5'].get('time_series/time_s', [0])[0]:.2f} | "
           f"{w.get('start_s', 0):.2f}–{w.get('end_s', 0):.2f} | {q:.2f} | {s.get('mass_flow_std_kg_per_h', float('nan')):.2f} | "
           f"{s.get('mass_flow_intervals', 0)} | {s.get('wall_seconds', 0):.0f} | {s.get('particle_steps_per_second', 0):.3g} |")
@@ -503,6 +533,10 @@ def main():
             P(f"- {SEED_TABLE3[k][0]} rpm: the 90° output went from {f[0]:.1f} to {f[-1]:.1f} kg/h over the run "
               "(first and last interval): the shortened runs are still settling into their flow, so the "
               "full-length runs may move the slope.")
+    if recomputed:
+        P("- Window recomputed from the time series (the run was made before the observation "
+          "schedule's rounding fix, which had dropped whole intervals at the window's edges): "
+          + "; ".join(recomputed) + ".")
     if too_short:
         P(f"- Left out of the fit: {', '.join(too_short)} — the shortened run has no whole 90° interval "
           "inside its averaging window (its output column reads 0); it needs its longer flow time.")
