@@ -1,7 +1,11 @@
 // The run's observers: schedule, time series, profiles, coordination, snapshots, results files.
 #include "coupling/measurements.hpp"
 
+#include "coupling/steady_output.hpp"
+
 #include <algorithm>
+#include <stdexcept>
+#include <fstream>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -107,6 +111,7 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
     : t_begin_(t_begin), t_end_(t_end) {
   every_rad_ = c.real("output.observe_every_deg") * kPi / 180;
   interval_s_ = c.real("output.observe_interval_s");
+  steady_tolerance_ = c.real("output.steady_tolerance");
   window_start_ = t_begin + c.real("output.average_start_fraction") * (t_end - t_begin);
   snapshot_rad_ = 2 * kPi * c.real("output.snapshot_every_turns");
   next_snapshot_rad_ = snapshot_rad_;
@@ -550,12 +555,87 @@ void Measurements::restart_averaging(double t) {
   window_now_.reset();
 }
 
+void Measurements::write_time_series_csv(const std::filesystem::path& file) const {
+  // The time series of results.h5 for a spreadsheet: one row per observation, a header naming
+  // each column with its unit; empty cells where a value is NaN (the first interval's rates).
+  std::string csv = "time_s";
+  for (const auto& sp : kSeries) csv += fmt::format(",{} [{}]", sp.name, sp.unit);
+  csv += "\n";
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    csv += fmt::format("{:.9g}", times_[k]);
+    for (std::size_t j = 0; j < kNSeries; ++j) {
+      const double v = k < series_[j].size() ? series_[j][k] : std::nan("");
+      csv += std::isfinite(v) ? fmt::format(",{:.9g}", v) : std::string(",");
+    }
+    csv += "\n";
+  }
+  // Atomic like every file of the folder: a temporary beside it, then a rename.
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << csv;
+    if (!out.flush()) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+Summary Measurements::output_block(double mean_kg_per_h, double span_s, double rpm) const {
+  // The window's intervals: the observations after its first one, up to its last one; each
+  // interval's rate, torque and power are the series' values at its closing observation.
+  const auto& f = series_[series_index("mass_flow_kg_per_h")];
+  const auto& tq = series_[series_index("screw_torque_Nm")];
+  const auto& pw = series_[series_index("drive_power_W")];
+  std::vector<double> mid, rate;
+  double torque = 0, power = 0;
+  for (std::size_t k = 1; k < times_.size(); ++k)
+    if (times_[k] > window_time0_ && times_[k] <= window_time1_ && std::isfinite(f[k])) {
+      mid.push_back(0.5 * (times_[k - 1] + times_[k]));
+      rate.push_back(f[k]);
+      torque += tq[k] * (times_[k] - times_[k - 1]);
+      power += pw[k] * (times_[k] - times_[k - 1]);
+    }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // A figure needs at least two intervals (one has no error estimate): fewer is null.
+  const bool any = span_s > 0 && rate.size() >= 2;
+  const double mean = any ? mean_kg_per_h : nan;
+  const auto so = steady_output(mid, rate, mean, span_s, steady_tolerance_);
+  Summary o;
+  o.set("kg_per_h", mean);
+  o.set("standard_error_kg_per_h", so.standard_error);
+  o.set("intervals", so.intervals);
+  o.set("lag1_correlation", so.lag1_correlation);
+  o.set("drift_kg_per_h", so.drift);
+  o.set("drift_standard_error_kg_per_h", so.drift_standard_error);
+  o.set("steady", so.steady);
+  o.set("verdict", any ? so.verdict
+                        : fmt::format("no output: the averaging window holds {} observation "
+                                      "interval(s), 2 needed", rate.size()));
+  o.set("section_LD", flow_ ? flow_->position() / barrel_diameter_ : nan);
+  o.set("window_start_s", any ? window_time0_ : nan);
+  o.set("window_end_s", any ? window_time1_ : nan);
+  o.set("specific_output_kg_per_h_per_rpm", any && rpm != 0 ? mean / std::abs(rpm) : nan);
+  // Torque and power over the same intervals, and the specific energy they imply.
+  const double mean_torque = any ? torque / span_s : nan, mean_power = any ? power / span_s : nan;
+  o.set("screw_torque_Nm", mean_torque);
+  o.set("drive_power_W", mean_power);
+  o.set("specific_energy_kWh_per_kg",
+        any && mean > 0 ? mean_power / 1000.0 / mean : nan);  // kW / (kg/h) = kWh/kg
+  if (!any)
+    fmt::print(stderr, "feedzone: warning: no output figure: the averaging window holds {} "
+                       "observation interval(s), 2 needed (lengthen run.duration or lower "
+                       "output.average_start_fraction)\n", rate.size());
+  else if (!so.steady)
+    fmt::print(stderr, "feedzone: warning: output {:.4g} kg/h is {}\n", mean, so.verdict);
+  return o;
+}
+
 void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summary& s,
                           const std::filesystem::path& folder) {
   (void)ex;
   if (snapshots_ && (snapshots_->entries().empty() || snapshots_->entries().back().step != sys.steps()))
     snapshot(sys);
   write_results(folder / "results.h5", tables());
+  write_time_series_csv(folder / "time_series.csv");
   if (snapshots_) write_xdmf(folder / "results.xmf", snapshots_->entries());
 
   Summary o;
@@ -566,7 +646,9 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
   s.set("measurements", o);
   if (flow_) {
     const double span = window_time1_ - window_time0_;
-    const double mean = span > 0 ? (window_mass1_ - window_mass0_) / span * 3600 : 0.0;
+    // No window, no figure: null in summary.json (and a warning from output_block), never 0.
+    const double mean = span > 0 ? (window_mass1_ - window_mass0_) / span * 3600
+                                 : std::numeric_limits<double>::quiet_NaN();
     // Spread of the per-interval rates inside the window.
     const auto& f = series_[series_index("mass_flow_kg_per_h")];
     double sum = 0, sum2 = 0;
@@ -578,6 +660,7 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
         ++m;
       }
     const double sd = m > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1))) : 0.0;
+    s.set("output", output_block(mean, span, ex ? ex->rpm_now : 0.0));
     s.set("mass_flow_kg_per_h", mean);
     s.set("mass_flow_std_kg_per_h", sd);
     s.set("mass_flow_intervals", m);
@@ -588,7 +671,8 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
     w.set("section_LD", flow_->position() / barrel_diameter_);
     s.set("mass_flow_window", w);
     const double rpm = ex ? ex->rpm_now : 0.0;
-    s.set("specific_output_kg_per_h_per_rpm", rpm != 0 ? mean / std::abs(rpm) : 0.0);
+    s.set("specific_output_kg_per_h_per_rpm",
+          rpm != 0 ? mean / std::abs(rpm) : std::numeric_limits<double>::quiet_NaN());
   }
   if (along_ && along_->observations() > 0) {
     const auto d = along_->result();

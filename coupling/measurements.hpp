@@ -129,6 +129,12 @@ class Measurements {
   // Settings.
   double every_rad_ = 0, interval_s_ = 0, window_start_ = 0, snapshot_rad_ = 0;
   double t_begin_ = 0, t_end_ = 0;
+  double steady_tolerance_ = 0.05;  // output.steady_tolerance
+
+  // The headline output over the window (summary.json "output", coupling/steady_output.hpp).
+  Summary output_block(double mean_kg_per_h, double span_s, double rpm) const;
+  // DIR/time_series.csv: the time series of results.h5 as a table.
+  void write_time_series_csv(const std::filesystem::path& file) const;
   double barrel_diameter_ = 0;
   std::vector<std::size_t> screw_walls_;
   std::optional<std::size_t> barrel_wall_;

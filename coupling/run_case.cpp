@@ -6,6 +6,8 @@
 // runs of the same System at the plug's back pressure until the iteration settles.
 #include "coupling/run_case.hpp"
 
+#include "coupling/output/result_block.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -338,6 +340,7 @@ int run_case(const Case& c, const RunOptions& opt) {
         fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
       }
     }
+    fmt::print("{}", result_block(s.json(), out.dir()));
     const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // escapes, a pre-fill
     return coupling_rc != 0 ? coupling_rc : rc;
   } catch (const std::exception& e) {

@@ -125,7 +125,8 @@ ojson number_at(const ojson& j, const std::string& dotted) {
 const std::vector<std::string>& figure_keys() {
   static const std::vector<std::string> keys = {
       "screw_speed_rpm", "mass_flow_kg_per_h", "mass_flow_std_kg_per_h",
-      "specific_output_kg_per_h_per_rpm", "throughput_kg_per_h"};
+      "specific_output_kg_per_h_per_rpm", "throughput_kg_per_h", "output.kg_per_h",
+      "output.standard_error_kg_per_h"};
   return keys;
 }
 
@@ -328,8 +329,11 @@ ojson write_tables(const SweepOptions& opt, const SweepSpec& spec,
     else if (const auto v = parse_real(p.point.values.front()))
       x = *v;
     speed.push_back(x);
-    flow.push_back(r["mass_flow_kg_per_h"].is_number() ? r["mass_flow_kg_per_h"].get<double>()
-                                                       : std::nan(""));
+    // The headline output where the run reports it (null for a window too short for a figure,
+    // so the fit leaves that run out); runs made before it carry only mass_flow_kg_per_h.
+    const ojson& headline = summary.is_object() && summary.contains("output") ? r["output.kg_per_h"]
+                                                                              : r["mass_flow_kg_per_h"];
+    flow.push_back(headline.is_number() ? headline.get<double>() : std::nan(""));
     throughput.push_back(r["throughput_kg_per_h"].is_number()
                              ? r["throughput_kg_per_h"].get<double>()
                              : std::nan(""));
@@ -346,13 +350,16 @@ ojson write_tables(const SweepOptions& opt, const SweepSpec& spec,
   j["runs"] = runs;
   ojson fit = nullptr;
   if (spec.axes.size() == 1 && is_screw_speed_key(spec.axes.front().key)) {
-    // Output: mass_flow_kg_per_h where the runs report it, else throughput_kg_per_h.
-    bool have_flow = false;
+    // Output: the headline output where the runs report it (mass_flow_kg_per_h for runs made
+    // before it), else throughput_kg_per_h. Runs without a figure are left out of the fit.
+    bool have_flow = false, have_headline = false;
     for (double v : flow) have_flow = have_flow || std::isfinite(v);
+    for (const auto& r : runs) have_headline = have_headline || r["output.kg_per_h"].is_number();
     const std::vector<double>& y = have_flow ? flow : throughput;
     fit = ojson::object();
     fit["x"] = "screw_speed_rpm";
-    fit["y"] = have_flow ? "mass_flow_kg_per_h" : "throughput_kg_per_h";
+    fit["y"] = !have_flow ? "throughput_kg_per_h"
+               : have_headline ? "output.kg_per_h" : "mass_flow_kg_per_h";
     fit["through_origin"] = fit_json(fit_through_origin(speed, y), false);
     fit["with_intercept"] = fit_json(fit_with_intercept(speed, y), true);
   }

@@ -69,22 +69,30 @@ def label(text, unit):
     return f"{text} [{unit}]" if unit else text
 
 
-def time_series(f, out):
+def time_series(f, out, summary=None):
     g = f.get("time_series")
     if g is None:
         return
     t = column(g, "time_s")
     if t is None:
         return
-    # Output against time (seed Fig 5 kind), with the mean of the second half.
+    # Output against time (seed Fig 5 kind), with the summary's headline output drawn over the
+    # window it was averaged on (shaded), exactly the number summary.json reports.
     flow = column(g, "mass_flow_kg_per_h")
     if flow is not None and len(flow) == len(t):
         fig, ax = plt.subplots(figsize=(7, 4))
-        ax.plot(t, flow, lw=1.2, color="C0", label="mass flow")
-        half = flow[len(flow) // 2:]
-        if len(half) > 1:
-            m = float(half.mean())
-            ax.axhline(m, color="C3", ls="--", lw=1, label=f"mean of the second half: {m:.3g} kg/h")
+        # Each rate belongs to the interval that ends at its observation: drawn as a step over it.
+        ax.step(t, flow, where="pre", lw=1.2, color="C0", label="output rate per observation interval")
+        o = (summary or {}).get("output") or {}
+        m, se = number(o.get("kg_per_h")), number(o.get("standard_error_kg_per_h"))
+        t0, t1 = number(o.get("window_start_s")), number(o.get("window_end_s"))
+        if not (math.isnan(m) or math.isnan(t0) or math.isnan(t1)):
+            ax.axvspan(t0, t1, color="C3", alpha=0.08, label="averaging window")
+            verdict = "steady" if o.get("steady") else "not steady"
+            ax.hlines(m, t0, t1, color="C3", ls="--", lw=1.2,
+                      label=f"output {m:.4g} ± {se:.2g} kg/h (se), {verdict}")
+            if not math.isnan(se):
+                ax.fill_between([t0, t1], m - se, m + se, color="C3", alpha=0.15, lw=0)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("mass flow [kg/h]")
         ax.set_title("Output against time")
@@ -283,8 +291,14 @@ def plot_run(d):
     os.makedirs(out, exist_ok=True)
     if h5py is None:
         sys.exit("plot_results.py: h5py is missing (Debian: python3-h5py)")
+    summary = {}
+    try:
+        with open(os.path.join(d, "summary.json")) as fh:
+            summary = json.load(fh)
+    except (OSError, ValueError):
+        pass
     with h5py.File(os.path.join(d, "results.h5"), "r") as f:
-        time_series(f, out)
+        time_series(f, out, summary)
         profiles(f, out)
         coordination(f, out)
         feed_section(f, out)
@@ -318,14 +332,16 @@ def plot_sweep(d):
             continue
         xs.append(x)
         ys.append(y)
-        e = number(r.get("mass_flow_std_kg_per_h")) if yname == "mass_flow_kg_per_h" else math.nan
+        e = (number(r.get("output.standard_error_kg_per_h")) if yname == "output.kg_per_h"
+             else number(r.get("mass_flow_std_kg_per_h")) if yname == "mass_flow_kg_per_h"
+             else math.nan)
         es.append(0.0 if math.isnan(e) else e)
     if not xs:
         print("sweep: no run with both the swept value and the output: no sweep.png")
         return
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.errorbar(xs, ys, yerr=es if any(es) else None, fmt="o", color="C0", capsize=3,
-                label="runs" + (" (± std)" if any(es) else ""))
+                label="runs" + ((" (± se)" if yname == "output.kg_per_h" else " (± std)") if any(es) else ""))
     xmax = max(xs) * 1.05 if max(xs) > 0 else 1.0
     o = fit.get("through_origin")
     if o:
@@ -342,7 +358,7 @@ def plot_sweep(d):
                 label=f"with intercept: {b:.4g} kg/h/rpm, {a:+.3g} kg/h"
                 + (f", R² = {r2:.4f}" if r2 is not None else ""))
     ax.set_xlabel("screw speed [rpm]" if speed else key)
-    ax.set_ylabel(("mass flow" if yname == "mass_flow_kg_per_h" else "throughput") + " [kg/h]")
+    ax.set_ylabel(("throughput" if yname == "throughput_kg_per_h" else "output") + " [kg/h]")
     ax.set_title("Output against screw speed" if speed else f"Output against {key}")
     ax.set_xlim(left=0 if speed else None)
     ax.set_ylim(bottom=0 if min(ys) >= 0 else None)

@@ -1,6 +1,7 @@
 // Loading and validating a case file against the declared schema (schema.hpp), and the typed,
 // read-only view the rest of feedzone gets of it. All errors are collected, then thrown together.
 #include "coupling/case/case.hpp"
+#include "coupling/case/foreign_keys.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -188,6 +189,7 @@ class CaseBuilder {
 };
 
 std::string CaseBuilder::suggest_key(const SectionSpec& section, std::string_view name) const {
+  if (auto hint = foreign_key_hint(name); !hint.empty()) return hint;
   std::vector<std::string> names;
   for (const auto& k : section.keys) names.push_back(k.name());
   if (auto best = closest(name, names); !best.empty())

@@ -29,6 +29,10 @@ SectionSpec output_section() {
               {"output.average_start_fraction", ValueType::Real, "-", 0.5, Range::closed_open(0, 1),
                "The averaging window (mass flow mean and spread, profiles, coordination at the "
                "end) is the part of the run after this fraction of its duration."},
+              {"output.steady_tolerance", ValueType::Real, "-", 0.05, Range::open_closed(0, 1),
+               "The output is reported steady when the window holds at least 4 observation "
+               "intervals and the least-squares drift of the interval rates across the window is "
+               "within this fraction of the mean (summary.json output.steady)."},
               {"output.profile_bin_rad", ValueType::Real, "rad", 0.30, Range::open_closed(0, 6.2832),
                "Down-channel bin size of the profiles, as an angle about the axis (seed Fig 7: "
                "0.30 rad measured at the root)."},

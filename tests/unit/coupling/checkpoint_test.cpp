@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -406,6 +407,24 @@ TEST(Checkpoint, ObservationsFallOnWholeIntervalsAndTheWindowOpensOnOne) {
   EXPECT_EQ(s["mass_flow_intervals"], 2);
   EXPECT_NEAR(s["mass_flow_window"]["start_s"].get<double>(), 0.15, 1e-9);
   EXPECT_NEAR(s["mass_flow_window"]["end_s"].get<double>(), 0.45, 1e-9);
+  // The headline output is the same window's figure; with two intervals there is no lag-1
+  // estimate, so its standard error is the plain sd/sqrt(2), and two intervals are too few for a
+  // steady verdict (4 needed).
+  const auto& o = s["output"];
+  EXPECT_EQ(o["kg_per_h"].get<double>(), s["mass_flow_kg_per_h"].get<double>());
+  EXPECT_EQ(o["intervals"], 2);
+  EXPECT_NEAR(o["standard_error_kg_per_h"].get<double>(),
+              s["mass_flow_std_kg_per_h"].get<double>() / std::sqrt(2.0), 1e-9);
+  EXPECT_FALSE(o["steady"].get<bool>());
+  EXPECT_NEAR(o["window_start_s"].get<double>(), 0.15, 1e-9);
+  // time_series.csv holds the same rates as results.h5: the header and one row per observation.
+  std::ifstream csv(out / "time_series.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time_s,screw_turns [turns],", 0), 0u) << header;
+  int rows = 0;
+  for (std::string l; std::getline(csv, l);) ++rows;
+  EXPECT_EQ(rows, 4);
 }
 
 }  // namespace

@@ -113,6 +113,9 @@ TEST(SweepArgs, ErrorsNameTheArgument) {
 struct FakeRuns {
   int runs = 0, resumes = 0;
   std::vector<bool> forced;
+  // Write the headline output block too, with the 20 rpm run's window too short for a figure
+  // (output null, and the old key at 0 as runs before the block reported it).
+  bool headline = false;
   SweepOptions options(const fs::path& out) {
     SweepOptions o;
     o.case_file = kCase;
@@ -129,6 +132,12 @@ struct FakeRuns {
       s["screw_speed_rpm"] = rpm;
       s["mass_flow_kg_per_h"] = 0.8 * rpm;
       s["mass_flow_std_kg_per_h"] = 0.1;
+      if (headline) {
+        const bool empty = rpm == 20;
+        if (empty) s["mass_flow_kg_per_h"] = 0.0;
+        s["output"] = {{"kg_per_h", empty ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(0.8 * rpm)},
+                       {"standard_error_kg_per_h", 0.05}};
+      }
       std::ofstream(ro.out_dir / "summary.json") << s.dump(2);
       return 0;
     };
@@ -162,8 +171,9 @@ TEST(Sweep, OneRowPerValueAndTheFitOfOutputAgainstSpeed) {
   ASSERT_EQ(rows.size(), 4u) << csv;  // header + one per value
   EXPECT_EQ(rows[0],
             "folder,kinematics.rpm,status,exit_code,screw_speed_rpm,mass_flow_kg_per_h,"
-            "mass_flow_std_kg_per_h,specific_output_kg_per_h_per_rpm,throughput_kg_per_h");
-  EXPECT_EQ(rows[2], "kinematics.rpm=20,20,ran,0,20,16,0.1,,");
+            "mass_flow_std_kg_per_h,specific_output_kg_per_h_per_rpm,throughput_kg_per_h,"
+            "output.kg_per_h,output.standard_error_kg_per_h");
+  EXPECT_EQ(rows[2], "kinematics.rpm=20,20,ran,0,20,16,0.1,,,,");
 
   const auto j = nlohmann::json::parse(slurp(out / "sweep.json"));
   ASSERT_EQ(j["runs"].size(), 3u);
@@ -174,6 +184,21 @@ TEST(Sweep, OneRowPerValueAndTheFitOfOutputAgainstSpeed) {
   EXPECT_NEAR(j["fit"]["with_intercept"]["slope_kg_per_h_per_rpm"].get<double>(), 0.8, 1e-14);
   EXPECT_NEAR(j["fit"]["with_intercept"]["intercept_kg_per_h"].get<double>(), 0.0, 1e-12);
   EXPECT_NEAR(j["fit"]["with_intercept"]["r2"].get<double>(), 1.0, 1e-14);
+}
+
+// A run whose window was too short for a figure (output null) is left out of the fit: with it
+// counted as 0 kg/h, the slope through the origin would be 1360/2100 = 0.648, not 0.8.
+TEST(Sweep, RunsWithoutAnOutputFigureAreLeftOutOfTheFit) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "sweep";
+  FakeRuns fake;
+  fake.headline = true;
+  ASSERT_EQ(run_sweep(fake.options(out)), 0);
+  const auto j = nlohmann::json::parse(slurp(out / "sweep.json"));
+  EXPECT_EQ(j["fit"]["y"], "output.kg_per_h");
+  EXPECT_EQ(j["fit"]["through_origin"]["points"], 2);
+  EXPECT_NEAR(j["fit"]["through_origin"]["slope_kg_per_h_per_rpm"].get<double>(), 0.8, 1e-14);
+  EXPECT_TRUE(j["runs"][1]["output.kg_per_h"].is_null());
 }
 
 TEST(Sweep, FinishedValuesAreSkippedAndStoppedOnesResumed) {

@@ -1,0 +1,57 @@
+// The closing result lines repeat summary.json's own figures (never a second computation that
+// could disagree), and say so when there is no figure or no transition.
+#include <gtest/gtest.h>
+
+#include "coupling/output/result_block.hpp"
+
+namespace fz::coupling {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+ojson flow_summary() {
+  ojson s;
+  s["output"] = {{"kg_per_h", 118.63},
+                 {"standard_error_kg_per_h", 1.234},
+                 {"intervals", 6},
+                 {"steady", true},
+                 {"verdict", "steady: drift +1.0 % of the mean across the window (allowed 5.0 %)"},
+                 {"section_LD", 4.5},
+                 {"window_start_s", 0.6},
+                 {"window_end_s", 1.2},
+                 {"specific_output_kg_per_h_per_rpm", 1.1863},
+                 {"specific_energy_kWh_per_kg", 0.0123}};
+  s["packing_fraction_mean"] = 0.5234;
+  s["coordination_mean_window"] = 3.891;
+  return s;
+}
+
+TEST(ResultBlock, RepeatsTheSummarysOutputWithItsErrorAndVerdict) {
+  const std::string b = result_block(flow_summary(), "runs/a");
+  EXPECT_EQ(b.rfind("result: output 118.6 ± 1.2 kg/h (standard error, 6 intervals) at 4.5 L/D over 0.6-1.2 s\n", 0), 0u) << b;
+  EXPECT_NE(b.find("        steady: drift +1.0 %"), std::string::npos) << b;
+  EXPECT_NE(b.find("specific output 1.186 kg/h/rpm, specific energy 0.0123 kWh/kg"), std::string::npos) << b;
+  EXPECT_NE(b.find("packing 0.523, coordination 3.89"), std::string::npos) << b;
+  EXPECT_NE(b.find("files: runs/a"), std::string::npos) << b;
+  EXPECT_EQ(b.find("transition"), std::string::npos) << b;  // not a coupled run
+}
+
+TEST(ResultBlock, NoFigureAndNoTransitionAreSaid) {
+  ojson s = flow_summary();
+  s["output"]["kg_per_h"] = nullptr;
+  s["output"]["verdict"] = "no output: the averaging window holds 1 observation interval(s), 2 needed";
+  s["transition_location_LD"] = nullptr;
+  const std::string b = result_block(s, "x");
+  EXPECT_NE(b.find("result: no output: the averaging window holds 1"), std::string::npos) << b;
+  EXPECT_NE(b.find("no transition inside the DEM's domain"), std::string::npos) << b;
+  s["transition_location_LD"] = 3.21;
+  s["transition_uncertainty_LD"] = 0.1;
+  s["pressure_at_transition_Pa"] = 1200.0;
+  s["pressure_end_Pa"] = 4.5e5;
+  EXPECT_NE(result_block(s, "x").find("transition at 3.21 ± 0.1 L/D; pressure 1200 Pa there, 4.5e+05 Pa"),
+            std::string::npos)
+      << result_block(s, "x");
+}
+
+}  // namespace
+}  // namespace fz::coupling
