@@ -14,6 +14,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "coupling/case/plausibility.hpp"
 #include "coupling/checkpointing.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/plot_command.hpp"
@@ -145,6 +146,7 @@ void declare_check(CLI::App& sub, CommandArgs& a) {
 }
 int run_check(const CommandArgs& a) {
   const Case c = Case::load(a.case_file, a.sets);
+  for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";
   std::cout << "ok " << c.hash() << "\n";
   return 0;
 }
