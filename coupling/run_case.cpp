@@ -6,6 +6,7 @@
 // runs of the same System at the plug's back pressure until the iteration settles.
 #include "coupling/run_case.hpp"
 
+#include "coupling/output/case_files.hpp"
 #include "coupling/output/result_block.hpp"
 
 #include <chrono>
@@ -328,6 +329,7 @@ int run_case(const Case& c, const RunOptions& opt) {
       else
         fmt::print("no plug section; {} DEM run(s)\n", history.size());
     }
+    write_case_files(c, out.staging());
     s.write(out.path("summary.json"));
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());

@@ -425,6 +425,12 @@ TEST(Checkpoint, ObservationsFallOnWholeIntervalsAndTheWindowOpensOnOne) {
   int rows = 0;
   for (std::string l; std::getline(csv, l);) ++rows;
   EXPECT_EQ(rows, 4);
+  // The folder explains itself: the case as given, and as resolved, which loads back to the
+  // same case (the same hash, overrides and defaults included).
+  std::ifstream given(out / "case.toml"), original(case_file);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(given), {}),
+            std::string(std::istreambuf_iterator<char>(original), {}));
+  EXPECT_EQ(Case::load(out / "case.resolved.toml").hash(), c.hash());
 }
 
 }  // namespace
