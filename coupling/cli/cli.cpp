@@ -152,11 +152,14 @@ int run_check(const CommandArgs& a) {
 }
 
 void declare_schema(CLI::App& sub, CommandArgs& a) {
-  sub.add_option("--out", a.out, "Output file (default docs/parameters.md)");
+  sub.add_option("--out", a.out, "Output file, e.g. docs/parameters.md (default: standard output)");
 }
 int run_schema(const CommandArgs& a) {
-  const std::filesystem::path file =
-      a.out.empty() ? std::filesystem::path("docs/parameters.md") : std::filesystem::path(a.out);
+  if (a.out.empty()) {  // a command that prints: nothing is written unless asked for
+    std::cout << schema_markdown();
+    return 0;
+  }
+  const std::filesystem::path file(a.out);
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << schema_markdown();
@@ -282,7 +285,7 @@ std::span<const Command> commands() {
      declare_run, run_run},
     {"check", "Validate a case file (and overrides) only; prints ok and the case hash",
      declare_check, run_check},
-    {"schema", "Write the parameter reference (Markdown) generated from the schema", declare_schema,
+    {"schema", "Print (or --out FILE: write) the parameter reference generated from the schema", declare_schema,
      run_schema},
     {"sweep", "Run a case once per value of one or more keys; tables and the output-speed fit",
      declare_sweep, run_sweep_cmd},

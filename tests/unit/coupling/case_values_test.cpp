@@ -239,7 +239,7 @@ TEST(Schema, CheckedInReferenceIsUpToDate) {
   if (!in) GTEST_SKIP() << "docs/parameters.md not generated yet";
   std::stringstream buf;
   buf << in.rdbuf();
-  EXPECT_EQ(buf.str(), schema_markdown()) << "regenerate with: build/feedzone schema";
+  EXPECT_EQ(buf.str(), schema_markdown()) << "regenerate with: build/feedzone schema --out docs/parameters.md";
 }
 
 }  // namespace
