@@ -88,6 +88,16 @@ DemScene build_dem_scene(const Case& c) {
         c.where(ts.automatic ? "run.dt_fraction" : "run.dt"), ts.dt, ts.stable_limit, m_eff,
         ts.contact_time, ts.stable_limit)});
 
+  // The step count must fit the counters (a 64-bit step number, exact in a double up to 2^53).
+  constexpr double kMaxSteps = 1e12;
+  const double n_steps = std::ceil(c.real("run.duration") / ts.dt - 1e-9);
+  if (!(n_steps <= kMaxSteps))
+    throw InputError({fmt::format(
+        "{}: run.duration = {:.6g} s is {:.3g} steps of dt = {:.4g} s; at most {:.0e} steps: "
+        "run.duration <= {:.6g} s at this dt",
+        c.where("run.duration"), c.real("run.duration"), n_steps, ts.dt, kMaxSteps,
+        kMaxSteps * ts.dt)});
+
   const double d_max = c.real("particles.diameter") * (1 + c.real("particles.diameter_spread"));
   dem::SystemSettings s;
   s.dt = ts.dt;

@@ -338,7 +338,15 @@ void CaseBuilder::validate(const toml::table& root) {
       validate_table(section, tbl, section.name + ".", tbl ? at(pos) : file_, std::nullopt);
     }
     if (errors_.size() == errors_before)
-      for (auto check : section.checks) check(c_, errors_);
+      for (auto check : section.checks) {
+        // A check may read keys of earlier sections; one that reads a key in error there (so
+        // without a value) is skipped: that key's own message says what is wrong.
+        try {
+          check(c_, errors_);
+        } catch (const std::logic_error&) {
+          if (errors_.empty()) throw;  // a check asking for an undeclared key: a programming error
+        }
+      }
   }
 
   // Canonical order: schema order of sections, then elements, then keys.
@@ -498,6 +506,9 @@ Case Case::load(const std::filesystem::path& file, const std::vector<std::string
   Case c;
   c.file_ = file;
   const std::string name = file.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError({fmt::format("{}: is a folder, not a case file", name)});
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError({fmt::format("{}: cannot open the case file", name)});
   std::stringstream buf;
