@@ -126,6 +126,10 @@ void save_extruder(const ExtruderScene& ex, CheckpointMeta& m) {
   m.integers["extruder.settled"] = ex.settled ? 1 : 0;
   m.integers["extruder.steps_run"] = static_cast<std::int64_t>(ex.steps_run);
   m.integers["extruder.escaped"] = static_cast<std::int64_t>(ex.guard.count());
+  m.integers["extruder.escape_checks"] =
+      static_cast<std::int64_t>(ex.guard.checks() + ex.escape_checks_before);
+  m.integers["extruder.discharged_at_start"] = static_cast<std::int64_t>(ex.discharged_at_start);
+  m.integers["extruder.crossings_at_start"] = ex.crossings_at_start;
   if (ex.feed) {
     m.rng_state = ex.feed->rng().state();
     m.rng_in_use = true;
@@ -153,6 +157,14 @@ void restore_extruder(ExtruderScene& ex, const CheckpointMeta& m, const fs::path
   ex.stopped = integer("extruder.stopped") != 0;
   ex.settled = integer("extruder.settled") != 0;
   ex.steps_run = static_cast<std::uint64_t>(integer("extruder.steps_run"));
+  // Kept since format 2 was written by later versions; absent ones count from zero.
+  const auto optional = [&](const char* k) {
+    const auto it = m.integers.find(k);
+    return it == m.integers.end() ? std::int64_t{0} : it->second;
+  };
+  ex.escape_checks_before = static_cast<std::uint64_t>(optional("extruder.escape_checks"));
+  ex.discharged_at_start = static_cast<std::uint64_t>(optional("extruder.discharged_at_start"));
+  ex.crossings_at_start = optional("extruder.crossings_at_start");
   if (ex.feed) {
     if (!m.rng_in_use)
       throw InputError({fmt::format("{}: the case feeds pellets but the checkpoint has no feed "
@@ -179,8 +191,16 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
       span.started_from = it->second;
     span.restored = opt.resume_file;
     span.restored_time = data.state.time;
+    span.restored_steps = data.state.steps;
     span.resumed = true;
     span.resumed_meta = m;
+    if (const auto it = m.integers.find("contacts_final"); it != m.integers.end())
+      span.contacts_saved = it->second;
+    if (const auto it = m.integers.find("wall_contacts_final"); it != m.integers.end())
+      span.wall_contacts_saved = it->second;
+    if (const auto it = m.integers.find("neighbour_rebuilds"); it != m.integers.end())
+      span.rebuilds_offset =
+          it->second - static_cast<std::int64_t>(scene.system.stats().rebuilds);
     if (scene.extruder) restore_extruder(*scene.extruder, m, opt.resume_file);
   } else if (!opt.from.empty()) {
     const CheckpointData data = read_or_refuse(opt.from);
@@ -190,8 +210,14 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
     span.started_from = opt.from.string();
     span.restored = opt.from;
     span.restored_time = data.state.time;
-    // A new run from the saved state: the screw speed schedule and the feed count from here.
-    if (scene.extruder) scene.extruder->t_start = data.state.time;
+    // A new run from the saved state: the screw speed schedule and the feed count from here,
+    // and its throughput from the pellets that leave in this run.
+    if (scene.extruder) {
+      scene.extruder->t_start = data.state.time;
+      scene.extruder->discharged_at_start = scene.system.ledger().discharged;
+      scene.extruder->crossings_at_start =
+          static_cast<std::int64_t>(scene.system.ledger().period_crossings);
+    }
   }
   return span;
 }
@@ -209,6 +235,8 @@ Checkpointer::Checkpointer(const Case& c, const RunOptions& opt, const DemScene&
   meta_.integers["end_step"] = static_cast<std::int64_t>(span.end_step);
   meta_.integers["threads"] = omp_get_max_threads();
   meta_.reals["dt_s"] = scene.time_step.dt;
+  // A resume continues the run's intent: one started with --force replaces the old folder too.
+  meta_.integers["force"] = opt.force ? 1 : 0;
   if (!span.started_from.empty()) meta_.strings["started_from"] = span.started_from;
   const double interval = c.real("output.checkpoint_interval");
   if (interval > 0)
@@ -232,22 +260,35 @@ void Checkpointer::at(const dem::System& sys, double ke_max, bool final) {
   const bool due = interval_steps_ > 0 && now > span_.start_step &&
                    (now - span_.start_step) % interval_steps_ == 0;
   if (!due && !final) return;
-  if (now != last_step_) {
-    const auto t0 = std::chrono::steady_clock::now();
-    meta_.reals["kinetic_energy_max_J"] = ke_max;
-    meta_.reals["checkpoint_interval_s"] =
-        static_cast<double>(interval_steps_) * sys.settings().dt;
-    if (scene_.extruder) save_extruder(*scene_.extruder, meta_);
-    if (scene_.measurements) scene_.measurements->save(meta_);
-    write_checkpoint(file_, sys.save_state(), meta_);
-    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    last_step_ = now;
-    last_time_ = sys.time();
-  }
+  if (now != last_step_) write(sys, ke_max);
   if (!final && opt_.after_checkpoint) opt_.after_checkpoint(sys);
 }
 
-std::string Checkpointer::explain(const std::string& why, const dem::System& sys) const {
+void Checkpointer::now(const dem::System& sys, double ke_max) {
+  if (sys.steps() != last_step_) write(sys, ke_max);
+}
+
+void Checkpointer::write(const dem::System& sys, double ke_max) {
+  const auto t0 = std::chrono::steady_clock::now();
+  meta_.reals["kinetic_energy_max_J"] = ke_max;
+  meta_.reals["checkpoint_interval_s"] = static_cast<double>(interval_steps_) * sys.settings().dt;
+  meta_.integers["neighbour_rebuilds"] =
+      static_cast<std::int64_t>(sys.stats().rebuilds) + span_.rebuilds_offset;
+  const bool stepped = sys.steps() != span_.restored_steps || !span_.resumed;
+  meta_.integers["contacts_final"] =
+      stepped ? static_cast<std::int64_t>(sys.stats().contacts) : span_.contacts_saved;
+  meta_.integers["wall_contacts_final"] =
+      stepped ? static_cast<std::int64_t>(sys.stats().wall_contacts) : span_.wall_contacts_saved;
+  if (scene_.extruder) save_extruder(*scene_.extruder, meta_);
+  if (scene_.measurements) scene_.measurements->save(meta_);
+  write_checkpoint(file_, sys.save_state(), meta_);
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  last_step_ = sys.steps();
+  last_time_ = sys.time();
+}
+
+std::string Checkpointer::explain(const std::string& why, const dem::System& sys,
+                                  bool repeats) const {
   const std::string stopped =
       fmt::format("{} (stopped at t = {:.6g} s, step {})", why, sys.time(), sys.steps());
   if (!written())
@@ -255,6 +296,12 @@ std::string Checkpointer::explain(const std::string& why, const dem::System& sys
         "{}; no checkpoint was written before it stopped (output.checkpoint_interval = 0 writes "
         "one only at the end)",
         stopped);
+  if (repeats)
+    return fmt::format(
+        "{}; the last good checkpoint is {} (t = {:.6g} s, step {}). A resume would reach the same "
+        "stop: change the key the message names and start from that checkpoint with `feedzone run "
+        "{} --from {} --set KEY=VALUE` (a new run of run.duration from there)",
+        stopped, file_.string(), last_time_, last_step_, meta_.case_path, file_.string());
   return fmt::format(
       "{}; the last good checkpoint is {} (t = {:.6g} s, step {}): continue the run with "
       "`feedzone run --resume {}`",
@@ -282,13 +329,23 @@ int resume_run(const fs::path& given, RunOptions opt) {
         (staging_path(dir) / "checkpoint.h5").string(), (dir / "checkpoint.h5").string())});
   }
 
+  RunLock::refuse_if_held(dir);  // a live run is not resumed under its feet
   const CheckpointData data = read_or_refuse(file);
   const auto end_step = static_cast<std::uint64_t>(required(data.meta.integers, "end_step", file));
-  if (data.state.steps >= end_step)
+  // The staging folder's final checkpoint of a run whose last writes (summary, results) failed:
+  // resuming writes them again from it. A committed run's is finished.
+  const bool in_staging = file.parent_path() == staging_path(dir);
+  if (data.state.steps >= end_step && !in_staging)
     throw InputError({fmt::format(
         "{}: this run finished (t = {:.6g} s, step {}); nothing to resume. To run on from it: "
         "`feedzone run CASE --from {}`",
         file.string(), data.state.time, data.state.steps, file.string())});
+  if (const auto it = data.meta.integers.find("force"); it != data.meta.integers.end() && it->second)
+    opt.force = true;  // the run was started with --force: it still replaces the old folder
+  // A checkpoint being written when the run was killed: not part of the results.
+  for (const auto& de : fs::directory_iterator(file.parent_path(), ec))
+    if (de.path().filename().string().starts_with(file.filename().string() + ".tmp-"))
+      fs::remove(de.path(), ec);
 
   // The case exactly as the run had it: its resolved text, validated again.
   const fs::path tmp =

@@ -23,7 +23,14 @@ struct RunSpan {
   std::string started_from;      // the --from file of the run ("" for none), kept on resume
   std::filesystem::path restored;  // the checkpoint restored into the scene now ("" for none)
   double restored_time = 0;        // its simulated time [s]
+  std::uint64_t restored_steps = 0;  // its step count
   bool resumed = false;            // --resume: resumed_meta is the checkpoint's driver state
+  // --resume: the neighbour-list rebuilds before the checkpoint less those of the restore, so
+  // that stats().rebuilds + rebuilds_offset counts the whole run's.
+  std::int64_t rebuilds_offset = 0;
+  // --resume: the contact counts of the checkpoint's last step (the summary's when no step is
+  // taken, as when a finished run's outputs are written again); -1 when the file has none.
+  std::int64_t contacts_saved = -1, wall_contacts_saved = -1;
   CheckpointMeta resumed_meta;
 };
 
@@ -47,10 +54,15 @@ class Checkpointer {
   // Writes a checkpoint when sys.steps() is a checkpoint step (or always, when final), then calls
   // opt.after_checkpoint for a periodic one.
   void at(const dem::System& sys, double ke_max, bool final);
+  // Writes a checkpoint of the step the system is at now (a run asked to stop), whatever the
+  // schedule; no after_checkpoint call.
+  void now(const dem::System& sys, double ke_max);
 
   // The message of a run that stopped with `why`: when and where it stopped, where its last good
   // checkpoint is and how to continue from it.
-  std::string explain(const std::string& why, const dem::System& sys) const;
+  // With `repeats` (a stability guard: a resume would stop at the same step) the advice is a
+  // run --from the checkpoint with the key changed.
+  std::string explain(const std::string& why, const dem::System& sys, bool repeats = false) const;
   bool written() const { return last_step_ != kNone; }
   double seconds_writing() const { return seconds_; }  // wall time spent writing checkpoints
 
@@ -62,6 +74,7 @@ class Checkpointer {
   RunSpan span_;
   std::uint64_t interval_steps_ = 0;  // 0: only at the end
   std::filesystem::path file_, dir_;
+  void write(const dem::System& sys, double ke_max);
   std::uint64_t last_step_ = kNone;
   double last_time_ = 0;
   double seconds_ = 0;

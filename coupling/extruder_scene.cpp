@@ -273,7 +273,7 @@ std::string ExtruderScene::progress() const {
 void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
   const double elapsed = sys.time() - t_start;
   s.set("escaped_through_walls", static_cast<std::uint64_t>(guard.count()));
-  s.set("escape_checks", guard.checks());
+  s.set("escape_checks", guard.checks() + escape_checks_before);
   if (!guard.first_escapes().empty()) {
     const auto& e = guard.first_escapes().front();
     Summary f;
@@ -296,10 +296,13 @@ void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
   tq.set("about", "x component of the pellets' moment on the root and flights (the drive "
                   "supplies the opposite)");
   s.set("screw_torque", tq);
-  // Throughput: pellets discharged (open end) or net period crossings, times the mean mass.
+  // Throughput: pellets discharged (open end) or net period crossings in this run, times the
+  // mean mass (a run --from a checkpoint counts only its own).
   double out = 0;
-  if (open_discharge) out = static_cast<double>(sys.ledger().discharged);
-  if (periodic) out = static_cast<double>(sys.ledger().period_crossings);
+  if (open_discharge)
+    out = static_cast<double>(sys.ledger().discharged) - static_cast<double>(discharged_at_start);
+  if (periodic)
+    out = static_cast<double>(sys.ledger().period_crossings) - static_cast<double>(crossings_at_start);
   if (open_discharge || periodic)
     s.set("throughput_kg_per_h", elapsed > 0 ? out * mean_pellet_mass / elapsed * 3600 : 0.0);
   if (back_pressure) {

@@ -80,6 +80,11 @@ struct ExtruderScene {
   double torque_sum = 0, power_sum = 0, rotating_time = 0;  // integrals over the run
   double torque_now = 0;
   std::uint64_t steps_run = 0;
+  // What the run's summary counts from: pellets discharged and net period crossings before this
+  // run (a run --from a checkpoint), escape checks before a resume.
+  std::uint64_t discharged_at_start = 0;
+  std::int64_t crossings_at_start = 0;
+  std::uint64_t escape_checks_before = 0;
 
   // n steps (fewer when the pre-fill settles first).
   // With `m`, the observers run around every step (coupling/measurements.hpp).

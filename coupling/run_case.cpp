@@ -27,6 +27,7 @@
 #include "coupling/output/output_dir.hpp"
 #include "coupling/output/summary.hpp"
 #include "coupling/plug_command.hpp"
+#include "coupling/stop_signals.hpp"
 #include "coupling/version.hpp"
 #include "plug/errors.hpp"
 
@@ -39,7 +40,7 @@ void check_finite(const dem::System& sys) {
   const auto& p = sys.particles();
   for (std::size_t k = 0; k < p.size(); ++k)
     if (!p.x[k].allFinite() || !p.v[k].allFinite())
-      throw std::runtime_error(fmt::format(
+      throw dem::StabilityError(fmt::format(
           "particle {} has a non-finite state at t = {:.6g} s (step {}): the time step is too "
           "large for the contacts reached, lower run.dt or run.dt_fraction",
           p.id[k], sys.time(), sys.steps()));
@@ -102,11 +103,34 @@ Summary ledger(const dem::System& sys) {
   return l;
 }
 
+// A case that declares none of the DEM's sections but some of the plug model's is for
+// `feedzone plug`.
+bool plug_only(const Case& c) {
+  for (const char* s : {"run", "particles", "insert", "contact", "walls", "screw", "barrel",
+                        "hopper", "feed", "coupling", "back_pressure", "prefill"})
+    if (c.declared(s)) return false;
+  for (const char* s : {"plug", "plug_geometry", "plug_operation", "plug_friction",
+                        "plug_bulk_density", "plug_stress_ratios", "plug_solver"})
+    if (c.declared(s)) return true;
+  return false;
+}
+
 }  // namespace
+
+bool check_run_set_up(const Case& c) {
+  if (plug_only(c)) return false;
+  DemScene scene = build_dem_scene(c);
+  if (c.declared("coupling")) coupling_setup(c);
+  const double t_end = c.real("run.duration");
+  Measurements m(c, scene.system, scene.extruder.get(), scene.system.time(),
+                 scene.system.time() + t_end);
+  return true;
+}
 
 int run_case(const Case& c, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
+  install_stop_handlers();
 
   DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
   dem::System& sys = scene.system;
@@ -136,6 +160,7 @@ int run_case(const Case& c, const RunOptions& opt) {
   if (!c.flag("output.summary_only"))
     scene.measurements->set_folder(out.staging(), span.resumed ? sys.steps() : 0);
   Checkpointer checkpoints(c, opt, scene, span, out.path("checkpoint.h5"), out.dir());
+  if (opt.after_set_up) opt.after_set_up();
   try {
     fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
                "steps, {} thread(s)\n",
@@ -162,10 +187,19 @@ int run_case(const Case& c, const RunOptions& opt) {
         const std::uint64_t line = from + ((sys.steps() - from) / steps_per_line + 1) * steps_per_line;
         const std::uint64_t next =
             periodic ? checkpoints.next_step(sys.steps()) : std::numeric_limits<std::uint64_t>::max();
-        const std::uint64_t stop = std::min({line, next, end});
+        // At most kStopCheck steps at a time, so that a SIGINT/SIGTERM is seen soon.
+        constexpr std::uint64_t kStopCheck = 256;
+        const std::uint64_t stop = std::min({line, next, end, sys.steps() + kStopCheck});
         advance(scene, stop - sys.steps());  // extruder: speed, feed, guard
         check_finite(sys);
+        if (const int sig = stop_requested()) {
+          // A periodic run writes its state here; a two-way iteration's further runs resume
+          // from the first run's last checkpoint (see above).
+          if (periodic) checkpoints.now(sys, ke_max);
+          throw Interrupted(sig, fmt::format("stopped by {}", signal_name(sig)));
+        }
         if (finished(scene)) break;  // a settled pre-fill ends the run
+        if (stop != line && stop != end && stop != next) continue;
         if (stop != line && stop != end) {
           checkpoints.at(sys, ke_max, false);
           continue;
@@ -298,9 +332,16 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.set("law", scene.law);
     s.set("dt_s", scene.time_step.dt);
     s.set("dt_stable_limit_s", scene.time_step.stable_limit);
-    s.set("neighbour_rebuilds", sys.stats().rebuilds);
-    s.set("contacts_final", sys.stats().contacts);
-    s.set("wall_contacts_final", sys.stats().wall_contacts);
+    s.set("neighbour_rebuilds", sys.stats().rebuilds + span.rebuilds_offset);
+    // A resume that took no step (a finished run's outputs written again): the checkpoint's.
+    const bool no_step = span.resumed && sys.steps() == span.restored_steps;
+    if (no_step && span.contacts_saved >= 0) {
+      s.set("contacts_final", static_cast<std::uint64_t>(span.contacts_saved));
+      s.set("wall_contacts_final", static_cast<std::uint64_t>(span.wall_contacts_saved));
+    } else {
+      s.set("contacts_final", sys.stats().contacts);
+      s.set("wall_contacts_final", sys.stats().wall_contacts);
+    }
     s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
     s.set("kinetic_energy_max_J", ke_max);
     checkpoints.at(sys, ke_max, true);  // every finished run ends with DIR/checkpoint.h5
@@ -326,7 +367,15 @@ int run_case(const Case& c, const RunOptions& opt) {
       else
         fmt::print("no plug section; {} DEM run(s)\n", history.size());
     }
+    if (opt.before_final_write) opt.before_final_write();
     s.write(out.path("summary.json"));
+    // A run that failed (escapes, a pre-fill that did not settle, the coupling) keeps what was
+    // there and leaves its own results in the staging folder.
+    const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // says why on stderr
+    if (rc != 0 || coupling_rc != 0) {
+      fmt::print(stderr, "feedzone: {}\n", out.keep_partial());
+      return coupling_rc != 0 ? coupling_rc : rc;
+    }
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());
     // The figures, from the committed results (a missing matplotlib is a warning, not a failure).
@@ -338,13 +387,18 @@ int run_case(const Case& c, const RunOptions& opt) {
         fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
       }
     }
-    const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // escapes, a pre-fill
-    return coupling_rc != 0 ? coupling_rc : rc;
+    return 0;
+  } catch (const Interrupted& e) {
+    const std::string where = checkpoints.explain(e.what(), sys);
+    fmt::print(stderr, "\nfeedzone: {}\n", where);
+    return 128 + e.signal;
   } catch (const std::exception& e) {
     // Input errors keep their kind (exit 2); a run that stopped says where its last good
     // checkpoint is, or that it wrote none.
     if (dynamic_cast<const InputError*>(&e)) out.fail(e);
-    out.fail(std::runtime_error(checkpoints.explain(e.what(), sys)));
+    // A stability guard stops a resumed run at the same step again: say how to go on instead.
+    const bool repeats = dynamic_cast<const dem::StabilityError*>(&e) != nullptr;
+    out.fail(std::runtime_error(checkpoints.explain(e.what(), sys, repeats)));
   }
   return 0;
 }

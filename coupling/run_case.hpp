@@ -22,10 +22,22 @@ struct RunOptions {
   std::filesystem::path resume_file;
   // Tests only: called after each periodic checkpoint (a throw here is a run that fails then).
   std::function<void(const dem::System&)> after_checkpoint;
+  // Tests only: called after the final checkpoint, before summary.json is written (a throw here
+  // is a run whose final write failed).
+  std::function<void()> before_final_write;
+  // Tests only: called once the run is set up (scene, observers, output folder), before its
+  // first step.
+  std::function<void()> after_set_up;
 };
 
 // Returns the process exit code (0 on success). Throws InputError for bad input found at set-up
 // and other exceptions for failures during the run.
 int run_case(const Case& c, const RunOptions& opt);
+
+// What `feedzone check` runs: the set-up of `feedzone run` without its steps (the scene with its
+// insertion, the time step, the coupling's and the observers' checks), throwing the same
+// InputError run_case would. False (nothing checked beyond the schema) for a case that declares
+// only the plug model's sections (a case for `feedzone plug`).
+bool check_run_set_up(const Case& c);
 
 }  // namespace fz::coupling

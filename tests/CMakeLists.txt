@@ -19,3 +19,6 @@ fz_test_exe(fz_plug_unit_tests unit/plug fz_plug)
 fz_test_exe(fz_coupling_unit_tests unit/coupling fz_coupling)
 fz_test_exe(fz_physics_tests physics fz_dem)
 fz_test_exe(fz_regression_tests regression fz_coupling)
+# The promises of the feedzone binary (folders, locks, signals, refusals): these tests run it.
+fz_test_exe(fz_reliability_tests reliability fz_coupling)
+add_dependencies(fz_reliability_tests feedzone)

@@ -145,7 +145,10 @@ void declare_check(CLI::App& sub, CommandArgs& a) {
 }
 int run_check(const CommandArgs& a) {
   const Case c = Case::load(a.case_file, a.sets);
-  std::cout << "ok " << c.hash() << "\n";
+  // The set-up `feedzone run` does before its first step: what run refuses, check refuses.
+  const bool dem = check_run_set_up(c);
+  std::cout << "ok " << c.hash() << (dem ? "" : " (plug model only: run it with feedzone plug)")
+            << "\n";
   return 0;
 }
 
@@ -278,7 +281,7 @@ std::span<const Command> commands() {
   static const Command table[] = {
     {"run", "Run a case: DEM (and what the case declares), results into the output folder",
      declare_run, run_run},
-    {"check", "Validate a case file (and overrides) only; prints ok and the case hash",
+    {"check", "Validate a case file (and overrides) as run's set-up does; prints ok and the hash",
      declare_check, run_check},
     {"schema", "Write the parameter reference (Markdown) generated from the schema", declare_schema,
      run_schema},

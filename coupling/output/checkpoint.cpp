@@ -512,6 +512,10 @@ CheckpointData read_file(const fs::path& file) {
 void write_checkpoint(const fs::path& file, const dem::SystemState& state,
                       const CheckpointMeta& meta) {
   const fs::path tmp = file.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  // A write that fails (a full disk) can leave HDF5 unable to close the file; its clean-up at
+  // exit would then retry and crash. Every file is closed here or abandoned with its error, so
+  // that clean-up is not needed (effective when this is the first HDF5 call).
+  H5dont_atexit();
   const h5::ErrorSilencer quiet;
   try {
     write_file(tmp, state, meta);

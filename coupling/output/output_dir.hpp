@@ -2,9 +2,14 @@
 // without --force, and earlier results are never lost". The run writes into DIR.partial/;
 // commit() renames it to DIR. With force, an old DIR is moved aside and removed only after the
 // rename succeeded. On failure the staging folder is kept and the error says where.
+// While a run has its OutputDir it holds a lock (DIR.lock, an flock held by the process): a
+// second run into the same folder is refused naming the process, and the lock of a process that
+// died is taken over (the kernel releases an flock with its holder).
 #pragma once
 #include <exception>
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <string_view>
 
 namespace fz::coupling {
@@ -12,7 +17,9 @@ namespace fz::coupling {
 class OutputDir {
  public:
   // Refuses (InputError) when dir exists and is not empty, or when a staging folder of an earlier
-  // failed run exists, unless force. Call before any simulation; touches nothing.
+  // failed run exists, unless force. Always refuses a dir that is a file, or the current folder
+  // or one above it; with force also a non-empty dir that is not a run folder (no summary.json
+  // nor checkpoint.h5 in it): --force replaces results, nothing else. Touches nothing.
   static void check(const std::filesystem::path& dir, bool force);
 
   // check(), then creates the empty staging folder dir.partial/ (with force, an old staging
@@ -32,18 +39,42 @@ class OutputDir {
 
   // Renames the staging folder to dir(). Throws std::runtime_error (staging kept) on failure.
   void commit();
+  // A run that failed: leaves its results in the staging folder and dir() as it was; returns the
+  // sentence saying so.
+  std::string keep_partial() const;
 
   // For a catch block around the run: rethrows the current exception, with "; partial results
-  // kept in DIR.partial" added when the staging folder holds anything (an empty one is removed).
+  // kept in DIR.partial" added when the staging folder holds a file (one with only empty folders
+  // is removed).
   [[noreturn]] void fail(const std::exception& e) const;
 
  private:
+  static void check_folder(const std::filesystem::path& dir, bool force);  // check() but the lock
   std::filesystem::path dir_;
   std::filesystem::path staging_;
   bool force_ = false;
   bool committed_ = false;
+  std::shared_ptr<class RunLock> lock_;
+};
+
+// The lock of a run on its output folder: DIR.lock next to DIR, flock()ed for the lifetime of the
+// object, holding the process id. Throws InputError naming the holder when another live process
+// has it; a lock file left by a process that died is taken over (with a note on stderr).
+class RunLock {
+ public:
+  explicit RunLock(const std::filesystem::path& dir);
+  // Refuses (InputError, as above) when a live process holds the lock of dir; takes nothing.
+  static void refuse_if_held(const std::filesystem::path& dir);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  std::filesystem::path file_;
+  int fd_ = -1;
 };
 
 std::filesystem::path staging_path(const std::filesystem::path& dir);  // dir + ".partial"
+std::filesystem::path lock_path(const std::filesystem::path& dir);     // dir + ".lock"
 
 }  // namespace fz::coupling

@@ -219,6 +219,7 @@ void commit_file(const fs::path& tmp, const fs::path& file) {
 void write_results(const fs::path& file, const std::vector<Table>& tables) {
   fs::path tmp = file;
   tmp += ".tmp";
+  H5dont_atexit();  // as for checkpoints (checkpoint.cpp): no library clean-up at exit
   try {
     write_file(tmp, file, tables);
     commit_file(tmp, file);

@@ -18,6 +18,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/handoff/plug_handoff.hpp"
+#include "coupling/output/output_dir.hpp"
 #include "coupling/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
@@ -61,8 +62,10 @@ Ran run(const TempDir& tmp, const std::string& name, const std::string& text) {
   opt.case_path = file.string();
   Ran r;
   r.rc = run_case(c, opt);
-  r.dir = opt.out_dir;
-  std::ifstream in(opt.out_dir / "summary.json");
+  // A run that failed leaves its results in the staging folder, not in the output folder.
+  r.dir = r.rc == 0 ? opt.out_dir : staging_path(opt.out_dir);
+  EXPECT_EQ(std::filesystem::exists(opt.out_dir), r.rc == 0);
+  std::ifstream in(r.dir / "summary.json");
   r.summary = json::parse(in);
   return r;
 }
@@ -194,7 +197,7 @@ TEST(CouplingRun, TwoWayStopsAtTheIterationLimitWithTheHistory) {
               std::max(0.0, 20.0 + 0.5 * (h0["plug_pressure_Pa"].get<double>() - 20.0)), 1e-9);
   EXPECT_NEAR(h1["revolutions"].get<double>(), 0.2, 0.02);
   EXPECT_EQ(c["iteration_cost"]["further_dem_runs"], 1);
-  EXPECT_TRUE(std::filesystem::exists(r.dir / "summary.json"));  // results written either way
+  EXPECT_TRUE(std::filesystem::exists(r.dir / "summary.json"));  // results kept either way
 }
 
 TEST(CouplingRun, TwoWayConvergesUnderLooseTolerances) {

@@ -129,7 +129,13 @@ TEST(StabilityRun, OverlapGuardMidRunKeepsTheLastGoodCheckpointAndNamesIt) {
                                   ckpt.string(), good * 1e-5, good)),
             std::string::npos)
       << what;
-  EXPECT_NE(what.find("feedzone run --resume " + out.string()), std::string::npos) << what;
+  // Not a resume (it would stop at the same step again) but a run from the checkpoint.
+  EXPECT_EQ(what.find("--resume"), std::string::npos) << what;
+  EXPECT_NE(what.find("A resume would reach the same stop"), std::string::npos) << what;
+  EXPECT_NE(what.find(fmt::format("feedzone run {} --from {} --set KEY=VALUE", file.string(),
+                                  ckpt.string())),
+            std::string::npos)
+      << what;
   EXPECT_NE(what.find("partial results kept in " + staging_path(out).string()), std::string::npos)
       << what;
   EXPECT_FALSE(fs::exists(out));
