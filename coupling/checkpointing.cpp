@@ -348,25 +348,16 @@ int resume_run(const fs::path& given, RunOptions opt) {
       fs::remove(de.path(), ec);
 
   // The case exactly as the run had it: its resolved text, validated again.
-  const fs::path tmp =
-      fs::temp_directory_path() / fmt::format("feedzone-resume-{}.toml", static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << data.meta.case_text;
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-  }
   std::optional<Case> c;
   try {
-    c.emplace(Case::load(tmp));
+    c.emplace(Case::from_text(data.meta.case_text, file.string() + " (its case)"));
   } catch (const InputError& e) {
-    fs::remove(tmp, ec);
     std::vector<std::string> errors{fmt::format(
         "{}: the case stored in the checkpoint no longer validates (written by feedzone {}):",
         file.string(), data.meta.feedzone_version)};
     errors.insert(errors.end(), e.errors().begin(), e.errors().end());
     throw InputError(errors);
   }
-  fs::remove(tmp, ec);
   if (c->hash() != data.meta.case_hash)
     throw InputError({fmt::format(
         "{}: the stored case resolves to hash {} here but {} when the run started (feedzone {} "

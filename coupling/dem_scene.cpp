@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include <fmt/core.h>
+#include <unistd.h>
 
 #include "coupling/extruder_scene.hpp"
 #include "dem/engine/insertion.hpp"
@@ -97,6 +98,22 @@ DemScene build_dem_scene(const Case& c) {
         "run.duration <= {:.6g} s at this dt",
         c.where("run.duration"), c.real("run.duration"), n_steps, ts.dt, kMaxSteps,
         kMaxSteps * ts.dt)});
+
+  // Memory: about 530 B a pellet measured (the pour at 3,000 and 30,000 pellets, dilute), more
+  // with contact histories in a dense bed; 1 kB a pellet is the estimate. A count that cannot
+  // fit the machine is refused now, not by std::bad_alloc after minutes of insertion.
+  if (c.has("particles.count")) {
+    constexpr double kBytesPerPellet = 1024;
+    const double need = static_cast<double>(c.integer("particles.count")) * kBytesPerPellet;
+    const double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                        static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+    if (have > 0 && need > have)
+      throw InputError({fmt::format(
+          "{}: particles.count = {} needs about {:.3g} GB of memory (about 1 kB a pellet) but "
+          "this machine has {:.3g} GB; at most about {:.3g} pellets here",
+          c.where("particles.count"), c.integer("particles.count"), need / 1e9, have / 1e9,
+          std::floor(have / kBytesPerPellet))});
+  }
 
   const double d_max = c.real("particles.diameter") * (1 + c.real("particles.diameter_spread"));
   dem::SystemSettings s;

@@ -118,15 +118,19 @@ std::vector<fs::path> make_plots(const fs::path& dir) {
       figures.emplace_back(line.substr(tag.size()));
     } else {
       said.push_back(line);
-      std::cout << "  " << line << "\n";
     }
   });
+  // A script that failed (a damaged results.h5: a Python traceback) is reported by its last line
+  // only, the exception; what a script that succeeded says (warnings) is passed on.
   if (rc == 2 && !said.empty()) throw InputError({"plot: " + said.back()});
   if (rc != 0) {
     std::string last = said.empty() ? std::string("no output") : said.back();
-    throw std::runtime_error(
-        fmt::format("{} failed on {} (exit {}): {}", script.string(), dir.string(), rc, last));
+    const bool run = fs::is_regular_file(dir / "results.h5", ec);
+    throw std::runtime_error(fmt::format(
+        "{} failed on {} (exit {}): {}{}", script.string(), dir.string(), rc, last,
+        run ? fmt::format(" (is {} damaged?)", (dir / "results.h5").string()) : std::string()));
   }
+  for (const auto& line : said) std::cout << "  " << line << "\n";
   return figures;
 }
 

@@ -285,11 +285,13 @@ int run_case(const Case& c, const RunOptions& opt) {
         coupling_error = e.what();
         coupling_rc = 1;
       } catch (const InputError& e) {
+        // Found only after the DEM run (e.g. too short for a transition window): the run
+        // failed (exit 1, results in DIR.partial), not an input refused before it (exit 2).
         coupling_error = e.what();
-        coupling_rc = 2;
+        coupling_rc = 1;
       } catch (const fz::plug::InputError& e) {
         coupling_error = std::string("plug model: ") + e.what();
-        coupling_rc = 2;
+        coupling_rc = 1;
       } catch (const std::runtime_error& e) {  // e.g. two-way without a plug to hand over to
         coupling_error = e.what();
         coupling_rc = 1;

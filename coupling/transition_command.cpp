@@ -89,20 +89,8 @@ Case saved_case(const fs::path& dir, const std::vector<std::string>& overrides) 
   } catch (const CheckpointError& e) {
     throw InputError({e.what()});
   }
-  const fs::path tmp = fs::temp_directory_path() /
-                       fmt::format("feedzone-transition-{}-case.toml", ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << data.meta.case_text;
-  }
-  try {
-    Case c = Case::load(tmp, overrides);
-    fs::remove(tmp, ec);
-    return c;
-  } catch (...) {
-    fs::remove(tmp, ec);
-    throw;
-  }
+  // Messages name the run's checkpoint, whose stored case this is.
+  return Case::from_text(data.meta.case_text, ckpt.string() + " (its case)", overrides);
 }
 
 // A sweep folder's runs with their swept values; a run folder is itself.

@@ -204,7 +204,11 @@ void CaseBuilder::parse_overrides(const toml::table& root,
   static const std::regex lhs_re(
       R"(^\s*([A-Za-z_][A-Za-z0-9_]*)(\[([0-9]+)\])?\.([A-Za-z_][A-Za-z0-9_]*)\s*$)");
   for (const auto& text : overrides) {
-    const std::string here = fmt::format("{}: --set {}", file_, text);
+    const std::string here =
+        fmt::format("{}: --set {}", file_,
+                    text.size() > 100 ? fmt::format("{}... ({} characters)", text.substr(0, 60),
+                                                    text.size())
+                                      : text);
     const auto eq = text.find('=');
     if (eq == std::string::npos) {
       error(fmt::format("{}: expected section.key=value", here));
@@ -383,7 +387,11 @@ void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* 
 
       Given g;
       if (auto it = overrides_.find(full); it != overrides_.end()) {
-        g = {it->second.doc.get("v"), "--set", fmt::format("{}: --set {}", file_, it->second.text)};
+        const std::string& t = it->second.text;
+        g = {it->second.doc.get("v"), "--set",
+             fmt::format("{}: --set {}", file_,
+                         t.size() > 100 ? fmt::format("{}... ({} characters)", t.substr(0, 60), t.size())
+                                        : t)};
       } else if (tbl && tbl->get(name)) {
         g = {tbl->get(name), at(key_pos[name]), at(key_pos[name])};
       }
@@ -428,10 +436,20 @@ void CaseBuilder::validate_table(const SectionSpec& section, const toml::table* 
 
 void CaseBuilder::accept(const KeySpec& spec, const std::string& full, const Given& g) {
   const toml::node& n = *g.node;
-  const std::string shown = node_text(n);
+  // The value as given, cut short when it is long (a message quotes it, it need not repeat it).
+  std::string shown = node_text(n);
+  if (shown.size() > 100) shown = fmt::format("{}... ({} characters)", shown.substr(0, 60), shown.size());
   auto wrong_type = [&] {
-    error(fmt::format("{}: {} = {} has the wrong type: expected {}, got {} ({})", g.error_where,
-                      full, shown, expected_text(spec), node_kind(n), spec_summary(spec)));
+    // A float with an integral value for an integer key: say how to write it.
+    std::string hint;
+    if (spec.type == ValueType::Integer)
+      if (auto f = n.as_floating_point(); f && std::isfinite(f->get()) &&
+                                          f->get() == std::trunc(f->get()) &&
+                                          std::abs(f->get()) < 9e15)
+        hint = fmt::format("; write it without the decimal point: {}",
+                           static_cast<std::int64_t>(f->get()));
+    error(fmt::format("{}: {} = {} has the wrong type: expected {}, got {} ({}){}", g.error_where,
+                      full, shown, expected_text(spec), node_kind(n), spec_summary(spec), hint));
   };
   auto check_number = [&](double x, const std::string& what) {
     if (!std::isfinite(x)) {
@@ -503,8 +521,6 @@ void CaseBuilder::accept(const KeySpec& spec, const std::string& full, const Giv
 }
 
 Case Case::load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  Case c;
-  c.file_ = file;
   const std::string name = file.string();
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
@@ -513,10 +529,17 @@ Case Case::load(const std::filesystem::path& file, const std::vector<std::string
   if (!in) throw InputError({fmt::format("{}: cannot open the case file", name)});
   std::stringstream buf;
   buf << in.rdbuf();
+  return from_text(buf.str(), file, overrides);
+}
 
+Case Case::from_text(const std::string& text, const std::filesystem::path& file,
+                     const std::vector<std::string>& overrides) {
+  Case c;
+  c.file_ = file;
+  const std::string name = file.string();
   toml::table root;
   try {
-    root = toml::parse(buf.str(), name);
+    root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     throw InputError({fmt::format("{}: TOML syntax error: {}", position(name, e.source().begin),
                                   e.description())});

@@ -32,6 +32,10 @@ class Case {
   // TOML value; a bare word is accepted for a string key) and validates. Throws InputError.
   static Case load(const std::filesystem::path& file,
                    const std::vector<std::string>& overrides = {});
+  // The same for a case held in memory (a checkpoint's stored case); `name` stands for the file
+  // in messages and in file().
+  static Case from_text(const std::string& text, const std::filesystem::path& name,
+                        const std::vector<std::string>& overrides = {});
 
   // Typed getters. key is "section.name" or "walls[2].name". Asking for a key that is not declared
   // in the schema, does not apply here, or has another type is a programming error:

@@ -102,7 +102,7 @@ void declare_run(CLI::App& sub, CommandArgs& a) {
   add_out(sub, a);
   add_sets(sub, a);
   sub.add_option("--threads", a.threads, "OpenMP threads (0 = the runtime's default)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
   add_force(sub, a);
   sub.add_option("--from", a.from,
                  "Start from this checkpoint (e.g. a pre-fill's checkpoint.h5) and run "
@@ -193,7 +193,7 @@ void add_batch_options(CLI::App& sub, CommandArgs& a, const std::string& threads
                        const std::string& out_help, const std::string& figure) {
   sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
       ->type_name("FILE.h5");
-  sub.add_option("--threads", a.threads, threads_help)->check(CLI::NonNegativeNumber);
+  sub.add_option("--threads", a.threads, threads_help)->check(CLI::Range(0, 4096));
   sub.add_option("--out", a.out, out_help)->required();
   sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
   sub.add_flag("--no-plot", a.no_plot, "Do not draw " + figure);

@@ -446,7 +446,16 @@ CheckpointData read_file(const fs::path& file) {
     if (st.inserted != n + st.discharged)
       r.fail(fmt::format("the ledger does not balance: {} inserted, {} in the file, {} discharged",
                          st.inserted, n, st.discharged));
+    // Ids are unique and below next_id (the id the next pellet gets).
+    std::vector<dem::ParticleId> ids(st.id.begin(), st.id.end());
+    std::sort(ids.begin(), ids.end());
+    if (const auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
+      r.fail(fmt::format("pellet id {} appears more than once in /particles/id", *d));
+    if (!ids.empty() && ids.back() >= st.next_id)
+      r.fail(fmt::format("pellet id {} is not below next_id = {}", ids.back(), st.next_id));
   }
+  if (!(std::isfinite(st.time) && st.time >= 0))
+    r.fail(fmt::format("time_s = {} is not a time >= 0", st.time));
   {
     const h5::Group g = r.group(root, "walls", "/walls");
     const std::size_t nw =

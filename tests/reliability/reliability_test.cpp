@@ -18,6 +18,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/checkpointing.hpp"
+#include "coupling/output/checkpoint.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
@@ -363,7 +364,7 @@ TEST(Reliability, AcrossWindowAndHugeDurationAreRefusedWithTheAllowedRange) {
 TEST(Reliability, FirstSignalCheckpointsAndTheResumeEndsAsTheUninterruptedRun) {
   TempDir tmp;
   // No periodic checkpoints: the signal's own is the only one.
-  tmp.write("box.toml", box_case(0.3, 0));
+  tmp.write("box.toml", box_case(0.1, 0));
   ASSERT_EQ(feedzone(tmp, "run box.toml --out whole").code, 0);
   const auto ref = summary(tmp.path() / "whole");
 
@@ -388,9 +389,12 @@ TEST(Reliability, FirstSignalCheckpointsAndTheResumeEndsAsTheUninterruptedRun) {
         << err;
     ASSERT_TRUE(fs::exists(tmp.path() / (name + ".partial") / "checkpoint.h5"));
     EXPECT_EQ(slurp(tmp.path() / name / "summary.json"), "{}\n");  // still the old one
+    // A half-written checkpoint of a killed writer: not carried into the results.
+    tmp.write(name + ".partial/checkpoint.h5.tmp-99999", "half");
     const Result r = feedzone(tmp, "run --resume " + name);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_FALSE(fs::exists(tmp.path() / (name + ".partial")));
+    EXPECT_FALSE(fs::exists(tmp.path() / name / "checkpoint.h5.tmp-99999"));
     const auto res = summary(tmp.path() / name);
     EXPECT_EQ(res["state_hash"], ref["state_hash"]);
     expect_same_summary(ref, res);  // neighbour_rebuilds included
@@ -399,7 +403,7 @@ TEST(Reliability, FirstSignalCheckpointsAndTheResumeEndsAsTheUninterruptedRun) {
 
 TEST(Reliability, SecondSignalStopsAtOnce) {
   TempDir tmp;
-  tmp.write("box.toml", box_case(0.3, 0));
+  tmp.write("box.toml", box_case(0.1, 0));
   Background b = start(tmp, "b", "run box.toml --out b");
   ASSERT_TRUE(wait_for([&] { return slurp(b.err).find("t = 0.0040 s") != std::string::npos; }));
   // Both at once: the second arrives before the step in progress ends. (Two of the same signal
@@ -496,6 +500,98 @@ TEST(Reliability, ThroughputAfterFromCountsOnlyThisRun) {
   EXPECT_NEAR(t, 0.1, 1e-9);
   EXPECT_NEAR(b["throughput_kg_per_h"].get<double>(), (n1 - n0) * mass / t * 3600, 1e-9);
   EXPECT_NEAR(a["throughput_kg_per_h"].get<double>(), n0 * mass / 0.1 * 3600, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The lesser ones.
+
+TEST(Reliability, MessagesStayShortAndSayWhatToWrite) {
+  TempDir tmp;
+  // An integral float for an integer key: how to write it.
+  Result r = feedzone(tmp, "check " + kDemo.string() + " --set particles.count=3000.0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("write it without the decimal point: 3000"), std::string::npos) << r.err;
+  // A megabyte value is not echoed in full.
+  const std::string huge(1 << 20, 'x');
+  r = feedzone(tmp, "check " + kDemo.string() + " --set contact.law=" + huge);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_LT(r.err.size(), 1000u) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("(1048576 characters)"), std::string::npos) << r.err.substr(0, 300);
+  // A negative thread count: the allowed range in a few digits.
+  r = feedzone(tmp, "run " + kDemo.string() + " --threads -1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--threads: Value -1 not in range 0 to 4096"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;
+}
+
+TEST(Reliability, ACountThatCannotFitInMemoryIsRefusedWithTheFigure) {
+  TempDir tmp;
+  const Result r = feedzone(tmp, "check " + kDemo.string() + " --set particles.count=1000000000");
+  EXPECT_EQ(r.code, 2) << r.err;
+  // 1e9 pellets at 1 kB each: 1.02e+03 GB.
+  EXPECT_NE(r.err.find("particles.count = 1000000000 needs about 1.02e+03 GB of memory"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(Reliability, CheckpointsWithDuplicateIdsOrNegativeTimeAreRefused) {
+  TempDir tmp;
+  const fs::path case_file = tmp.write("box.toml", box_case(0.001, 0));
+  const Case c = Case::load(case_file);
+  RunOptions opt;
+  opt.threads = 1;
+  opt.out_dir = tmp.path() / "good";
+  ASSERT_EQ(run_case(c, opt), 0);
+  const CheckpointData good = read_checkpoint(tmp.path() / "good" / "checkpoint.h5");
+  ASSERT_EQ(good.state.id.size(), 300u);
+  CheckpointData dup = good;
+  dup.state.id[7] = dup.state.id[3];
+  write_checkpoint(tmp.path() / "dup.h5", dup.state, dup.meta);
+  CheckpointData early = good;
+  early.state.time = -0.5;
+  write_checkpoint(tmp.path() / "early.h5", early.state, early.meta);
+  try {
+    read_checkpoint(tmp.path() / "dup.h5");
+    ADD_FAILURE() << "duplicate ids were read";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("pellet id {} appears more than once",
+                                                     good.state.id[3])),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    read_checkpoint(tmp.path() / "early.h5");
+    ADD_FAILURE() << "a negative time was read";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("time_s = -0.5 is not a time >= 0"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(feedzone(tmp, "run box.toml --from dup.h5 --out d").code, 2);
+}
+
+TEST(Reliability, TransitionSetErrorsNameTheRunNotATemporaryFile) {
+  TempDir tmp;
+  tmp.write("box.toml", box_case(0.001, 0));
+  ASSERT_EQ(feedzone(tmp, "run box.toml --out bx").code, 0);
+  const Result r = feedzone(tmp, "transition bx --set coupling.windows=0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("feedzone: error: bx/checkpoint.h5 (its case): --set coupling.windows=0: "
+                       "coupling.windows = 0 is out of range"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("/tmp"), std::string::npos) << r.err;
+}
+
+TEST(Reliability, PlotOfADamagedResultsFileIsOneLineNotATraceback) {
+  if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 has no h5py/matplotlib: the plot script does not start";
+  TempDir tmp;
+  fs::create_directories(tmp.path() / "dmg");
+  tmp.write("dmg/results.h5", std::string(5000, '\x13'));
+  const Result r = feedzone(tmp, "plot dmg");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_EQ((r.out + r.err).find("Traceback"), std::string::npos) << r.out << r.err;
+  EXPECT_EQ((r.out + r.err).find("File \""), std::string::npos) << r.out << r.err;
 }
 
 }  // namespace

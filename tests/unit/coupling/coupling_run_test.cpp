@@ -209,11 +209,13 @@ TEST(CouplingRun, TwoWayConvergesUnderLooseTolerances) {
   EXPECT_EQ(r.summary["coupling_iterations"], 2);  // the mass-flow residual needs a second run
 }
 
-TEST(CouplingRun, TooShortARunForOneWindowExitsTwoWithTheKeyToChange) {
+// Found after the DEM run: a failed run (exit 1, its results in DIR.partial), not exit 2, which
+// means nothing was written.
+TEST(CouplingRun, TooShortARunForOneWindowFailsWithTheKeyToChange) {
   TempDir tmp;
   const Ran r = run(tmp, "short", small_case("mode = \"one_way\"\nwindow_revolutions = 2.0\n",
                                              20.0, 0.05));
-  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.rc, 1);
   const std::string e = r.summary["coupling"]["error"].get<std::string>();
   EXPECT_NE(e.find("no complete transition window"), std::string::npos) << e;
   EXPECT_NE(e.find("run.duration"), std::string::npos) << e;
