@@ -6,6 +6,9 @@
 // runs of the same System at the plug's back pressure until the iteration settles.
 #include "coupling/run_case.hpp"
 
+#include "coupling/output/case_files.hpp"
+#include "coupling/output/result_block.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -370,11 +373,13 @@ int run_case(const Case& c, const RunOptions& opt) {
         fmt::print("no plug section; {} DEM run(s)\n", history.size());
     }
     if (opt.before_final_write) opt.before_final_write();
+    write_case_files(c, out.staging());
     s.write(out.path("summary.json"));
     // A run that failed (escapes, a pre-fill that did not settle, the coupling) keeps what was
     // there and leaves its own results in the staging folder.
     const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // says why on stderr
     if (rc != 0 || coupling_rc != 0) {
+      fmt::print("{}", result_block(s.json(), out.staging()));
       fmt::print(stderr, "feedzone: {}\n", out.keep_partial());
       return coupling_rc != 0 ? coupling_rc : rc;
     }
@@ -389,6 +394,7 @@ int run_case(const Case& c, const RunOptions& opt) {
         fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
       }
     }
+    fmt::print("{}", result_block(s.json(), out.dir()));
     return 0;
   } catch (const Interrupted& e) {
     const std::string where = checkpoints.explain(e.what(), sys);

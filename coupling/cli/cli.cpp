@@ -14,6 +14,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "coupling/case/plausibility.hpp"
 #include "coupling/checkpointing.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/plot_command.hpp"
@@ -147,6 +148,7 @@ int run_check(const CommandArgs& a) {
   const Case c = Case::load(a.case_file, a.sets);
   // The set-up `feedzone run` does before its first step: what run refuses, check refuses.
   const bool dem = check_run_set_up(c);
+  for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";
   std::cout << "ok " << c.hash() << (dem ? "" : " (plug model only: run it with feedzone plug)")
             << "\n";
   return 0;
