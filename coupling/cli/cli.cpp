@@ -103,7 +103,7 @@ void declare_run(CLI::App& sub, CommandArgs& a) {
   add_out(sub, a);
   add_sets(sub, a);
   sub.add_option("--threads", a.threads, "OpenMP threads (0 = the runtime's default)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
   add_force(sub, a);
   sub.add_option("--from", a.from,
                  "Start from this checkpoint (e.g. a pre-fill's checkpoint.h5) and run "
@@ -146,8 +146,11 @@ void declare_check(CLI::App& sub, CommandArgs& a) {
 }
 int run_check(const CommandArgs& a) {
   const Case c = Case::load(a.case_file, a.sets);
+  // The set-up `feedzone run` does before its first step: what run refuses, check refuses.
+  const bool dem = check_run_set_up(c);
   for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";
-  std::cout << "ok " << c.hash() << "\n";
+  std::cout << "ok " << c.hash() << (dem ? "" : " (plug model only: run it with feedzone plug)")
+            << "\n";
   return 0;
 }
 
@@ -195,7 +198,7 @@ void add_batch_options(CLI::App& sub, CommandArgs& a, const std::string& threads
                        const std::string& out_help, const std::string& figure) {
   sub.add_option("--from", a.from, "Start every run from this checkpoint (e.g. a pre-fill's)")
       ->type_name("FILE.h5");
-  sub.add_option("--threads", a.threads, threads_help)->check(CLI::NonNegativeNumber);
+  sub.add_option("--threads", a.threads, threads_help)->check(CLI::Range(0, 4096));
   sub.add_option("--out", a.out, out_help)->required();
   sub.add_flag("--force", a.force, "Run every value again, replacing earlier results");
   sub.add_flag("--no-plot", a.no_plot, "Do not draw " + figure);
@@ -283,7 +286,7 @@ std::span<const Command> commands() {
   static const Command table[] = {
     {"run", "Run a case: DEM (and what the case declares), results into the output folder",
      declare_run, run_run},
-    {"check", "Validate a case file (and overrides) only; prints ok and the case hash",
+    {"check", "Validate a case file (and overrides) as run's set-up does; prints ok and the hash",
      declare_check, run_check},
     {"schema", "Print (or --out FILE: write) the parameter reference generated from the schema", declare_schema,
      run_schema},

@@ -446,7 +446,16 @@ CheckpointData read_file(const fs::path& file) {
     if (st.inserted != n + st.discharged)
       r.fail(fmt::format("the ledger does not balance: {} inserted, {} in the file, {} discharged",
                          st.inserted, n, st.discharged));
+    // Ids are unique and below next_id (the id the next pellet gets).
+    std::vector<dem::ParticleId> ids(st.id.begin(), st.id.end());
+    std::sort(ids.begin(), ids.end());
+    if (const auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
+      r.fail(fmt::format("pellet id {} appears more than once in /particles/id", *d));
+    if (!ids.empty() && ids.back() >= st.next_id)
+      r.fail(fmt::format("pellet id {} is not below next_id = {}", ids.back(), st.next_id));
   }
+  if (!(std::isfinite(st.time) && st.time >= 0))
+    r.fail(fmt::format("time_s = {} is not a time >= 0", st.time));
   {
     const h5::Group g = r.group(root, "walls", "/walls");
     const std::size_t nw =
@@ -512,6 +521,10 @@ CheckpointData read_file(const fs::path& file) {
 void write_checkpoint(const fs::path& file, const dem::SystemState& state,
                       const CheckpointMeta& meta) {
   const fs::path tmp = file.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  // A write that fails (a full disk) can leave HDF5 unable to close the file; its clean-up at
+  // exit would then retry and crash. Every file is closed here or abandoned with its error, so
+  // that clean-up is not needed (effective when this is the first HDF5 call).
+  H5dont_atexit();
   const h5::ErrorSilencer quiet;
   try {
     write_file(tmp, state, meta);
