@@ -6,6 +6,7 @@
 // runs of the same System at the plug's back pressure until the iteration settles.
 #include "coupling/run_case.hpp"
 
+#include "coupling/dry_run.hpp"
 #include "coupling/output/case_files.hpp"
 #include "coupling/output/result_block.hpp"
 
@@ -120,13 +121,14 @@ bool plug_only(const Case& c) {
 
 }  // namespace
 
-bool check_run_set_up(const Case& c) {
+bool check_run_set_up(const Case& c, std::string* plan) {
   if (plug_only(c)) return false;
   DemScene scene = build_dem_scene(c);
   if (c.declared("coupling")) coupling_setup(c);
   const double t_end = c.real("run.duration");
   Measurements m(c, scene.system, scene.extruder.get(), scene.system.time(),
                  scene.system.time() + t_end);
+  if (plan) *plan = describe(plan_run(c, scene), c);
   return true;
 }
 

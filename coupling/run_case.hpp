@@ -38,6 +38,7 @@ int run_case(const Case& c, const RunOptions& opt);
 // insertion, the time step, the coupling's and the observers' checks), throwing the same
 // InputError run_case would. False (nothing checked beyond the schema) for a case that declares
 // only the plug model's sections (a case for `feedzone plug`).
-bool check_run_set_up(const Case& c);
+// With plan: the dry run's lines (coupling/dry_run.hpp) are written there.
+bool check_run_set_up(const Case& c, std::string* plan = nullptr);
 
 }  // namespace fz::coupling

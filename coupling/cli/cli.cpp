@@ -147,10 +147,12 @@ void declare_check(CLI::App& sub, CommandArgs& a) {
 int run_check(const CommandArgs& a) {
   const Case c = Case::load(a.case_file, a.sets);
   // The set-up `feedzone run` does before its first step: what run refuses, check refuses.
-  const bool dem = check_run_set_up(c);
+  std::string plan;
+  const bool dem = check_run_set_up(c, &plan);
   for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";
   std::cout << "ok " << c.hash() << (dem ? "" : " (plug model only: run it with feedzone plug)")
-            << "\n";
+            << "\n"
+            << plan;
   return 0;
 }
 

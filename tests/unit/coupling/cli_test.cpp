@@ -60,7 +60,10 @@ TEST(Cli, CheckGoodFilePrintsOkAndHash) {
   const Result r = run(tmp, "check good.toml --set contact.restitution=0.9");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("ok ", 0), 0u) << r.out;
-  EXPECT_EQ(r.out.size(), 3u + 16u + 1u) << r.out;
+  // "ok " and the 16 hex digits of the hash on the first line; the dry run's lines follow.
+  EXPECT_EQ(r.out.find('\n'), 3u + 16u) << r.out;
+  EXPECT_NE(r.out.find("  time step "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pellets: 10 at the start"), std::string::npos) << r.out;
 }
 
 TEST(Cli, BadSetAndBadUsageExitTwo) {
