@@ -12,6 +12,7 @@
 #include "plug/darnell_mol.hpp"
 #include "plug/errors.hpp"
 #include "seed_input.hpp"
+#include "tests/darnell_mol_reference.hpp"
 
 namespace fz::plug {
 namespace {
@@ -60,18 +61,32 @@ CrossSection seed_section() {
   return cross_section(0.0508, 0.01016, 0.0508, 0.00508, 1, FlowArea::annulus);
 }
 
-TEST(ConveyingAngle, SeedGeometryMatchesNotes) {
+TEST(ConveyingAngle, SeedGeometryMatchesTheTextbookFormulas) {
+  // The reference writes out tan θ(D) = L/(π D), W = L cos θ − e and K, M0, B of eq (1.6)
+  // (Darnell & Mol 1956; docs/plug-model.md §1, §3) independently of fz::plug.
+  const fz::test::DarnellMolReference r;
   const CrossSection c = seed_section();
-  EXPECT_NEAR(c.helix_barrel / deg, 17.657, 1e-3);   // theory-notes §1.1 [C]
-  EXPECT_NEAR(c.helix_mean / deg, 21.697, 1e-3);
-  EXPECT_NEAR(c.helix_root / deg, 27.947, 1e-3);
-  EXPECT_NEAR(c.width_barrel, 43.327e-3, 1e-6);
-  EXPECT_NEAR(c.width_root, 39.796e-3, 1e-6);
+  EXPECT_NEAR(c.helix_barrel, r.tb(), 1e-14);
+  EXPECT_NEAR(c.helix_mean, r.tm(), 1e-14);
+  EXPECT_NEAR(c.helix_root, r.ts(), 1e-14);
+  EXPECT_NEAR(c.width_barrel, r.Wb(), 1e-15);
+  EXPECT_NEAR(c.width_mean, r.Wm(), 1e-15);
+  EXPECT_NEAR(c.width_root, r.Ws(), 1e-15);
   const BalanceCoefficients k = darnell_mol_coefficients(c, 0.28, 0.25);
-  EXPECT_NEAR(k.K, 0.57556, 1e-5);
-  EXPECT_NEAR(k.M0, 0.75297, 1e-5);
-  EXPECT_NEAR(k.B, 2.767e-2, 1e-5);
-  EXPECT_NEAR(open_discharge_angle(k, 0.28) / deg, 19.339, 1e-3);
+  EXPECT_NEAR(k.K, r.K(), 1e-13);
+  EXPECT_NEAR(k.M0, r.M0(), 1e-13);
+  EXPECT_NEAR(k.B, r.B(), 1e-15);
+  EXPECT_NEAR(open_discharge_angle(k, 0.28), r.theta0(), 1e-12);
+  // The figures docs/plug-model.md §1 and §3 print (rounded), from the same formulas.
+  EXPECT_NEAR(r.tb() / deg, 17.657, 1e-3);
+  EXPECT_NEAR(r.tm() / deg, 21.697, 1e-3);
+  EXPECT_NEAR(r.ts() / deg, 27.947, 1e-3);
+  EXPECT_NEAR(r.Wb(), 43.327e-3, 1e-6);
+  EXPECT_NEAR(r.Ws(), 39.796e-3, 1e-6);
+  EXPECT_NEAR(r.K(), 0.57556, 1e-5);
+  EXPECT_NEAR(r.M0(), 0.75297, 1e-5);
+  EXPECT_NEAR(r.B(), 2.767e-2, 1e-5);
+  EXPECT_NEAR(r.theta0() / deg, 19.339, 1e-3);
 }
 
 TEST(ConveyingAngle, ClosedFormEqualsDirectForceAndTorqueBalance) {
@@ -86,7 +101,7 @@ TEST(ConveyingAngle, ClosedFormEqualsDirectForceAndTorqueBalance) {
       for (double fs : {0.1, 0.25}) {
         const double fb = 0.28, P = 1.0e5;
         const BalanceCoefficients bc = balance_coefficients(c, fb, fs, k);
-        const double M = bc.M0 + bc.B * a;  // theory-notes eq (1.6)
+        const double M = bc.M0 + bc.B * a;  // eq (1.6), docs/plug-model.md §3
         if (!(M < 1.0 && M > -bc.K)) continue;  // no physical root: covered by NoRoot test
         ++checked;
         const double closed = conveying_angle_closed_form(bc.K, M);
@@ -100,14 +115,20 @@ TEST(ConveyingAngle, ClosedFormEqualsDirectForceAndTorqueBalance) {
   EXPECT_GE(checked, 20);
 }
 
-TEST(ConveyingAngle, NotesAnisotropicExampleLowersOutput) {
-  // theory-notes §1.6(b): K_f = K_s = 1, K_b = 0.874 lowers the seed output to 0.928 kg/h/rpm
-  // at rho_b = 593 (annulus area).
+TEST(ConveyingAngle, AnisotropicBarrelRatioLowersOutput) {
+  // Schneider's ratios K_f = K_s = 1, K_b = 0.874 (docs/plug-model.md §3: M0 and B divided by
+  // K_b): the open-discharge output at rho_b = 593 (annulus area) from the reference, 0.928
+  // kg/h/rpm as docs/plug-model.md §3 quotes it.
+  fz::test::DarnellMolReference r;
+  r.rho = 593.0;
+  r.Kb = 0.874;
+  const double expected = r.specific_output(r.theta0(), r.annulus_area());
+  EXPECT_NEAR(expected, 0.928, 1e-3);
   PlugInput in = test::seed_input(593.0);
   in.model = PlugModel::tadmor_klein;
   in.stress_ratios = {0.874, 1.0, 1.0};
-  EXPECT_NEAR(open_discharge(in).specific_output, 0.928, 1e-3);
-  in.stress_ratios = {0.4, 0.4, 0.4};  // one common ratio: theta0 unchanged (§1.6(b))
+  EXPECT_NEAR(open_discharge(in).specific_output, expected, 1e-10 * expected);
+  in.stress_ratios = {0.4, 0.4, 0.4};  // one common ratio: M0 unchanged, so theta0 too
   EXPECT_NEAR(open_discharge(in).conveying_angle, open_discharge(test::seed_input(593.0)).conveying_angle, 1e-12);
 }
 

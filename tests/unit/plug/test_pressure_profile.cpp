@@ -1,25 +1,24 @@
 // Unit tests of the CVODE pressure profile: constant coefficients against the closed-form
-// exponential (theory-notes eq (1.7)) over several decades, open discharge, scaling of the output
-// with speed and density, the signs of the friction sensitivities, and the end-pressure mode.
+// exponential of eq (1.7) over several decades, open discharge, scaling of the output with speed
+// and density, the signs of the friction sensitivities, and the end-pressure mode against its
+// constant-coefficient closed form (the seed figures of docs/plug-model.md §7). The expected
+// values come from tests/darnell_mol_reference.hpp, the textbook formulas written out apart from
+// fz::plug.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "plug/conveying_angle.hpp"
 #include "plug/darnell_mol.hpp"
 #include "seed_input.hpp"
+#include "tests/darnell_mol_reference.hpp"
 
 namespace fz::plug {
 namespace {
 
 constexpr double deg = std::numbers::pi / 180.0;
-
-double mass_flow_for_angle(const PlugInput& in, double theta) {
-  const CrossSection c = in.geometry.at(0.0);
-  return in.bulk_density.at(in.pressure_in) * std::numbers::pi * in.screw_speed *
-         c.barrel_diameter * displacement_fraction(theta, c.helix_barrel) * c.flow_area;
-}
 
 TEST(PressureProfile, ConstantCoefficientsMatchClosedFormExponential) {
   PlugInput in = test::seed_input();
@@ -28,24 +27,21 @@ TEST(PressureProfile, ConstantCoefficientsMatchClosedFormExponential) {
   in.profile_points = 101;
   in.ode.rel_tol = 1e-12;
   in.ode.abs_tol = 1e-12;
+  const fz::test::DarnellMolReference r;  // the same extruder, f_b, f_s and rho_b
   const double theta = 10.0 * deg;
-  const PlugSolution sol = solve_given_mass_flow(in, mass_flow_for_angle(in, theta));
-  const CrossSection c = in.geometry.at(0.0);
-  const BalanceCoefficients k = darnell_mol_coefficients(c, 0.28, 0.25);
-  const double a = pressure_log_gradient(theta, k) / std::sin(c.helix_mean);  // d lnP / dl
+  const PlugSolution sol = solve_given_mass_flow(in, r.mass_flow(theta, r.annulus_area()));
+  const double a = r.dlnP_dl(theta);  // d lnP / dl = A(theta) / sin(thetabar), eq (1.7)
+  EXPECT_NEAR(a, 12.89, 5e-3);        // A(10 deg) = 4.767 1/m per unit zbar, over sin(thetabar) = 0.3697
   EXPECT_NEAR(sol.conveying_angle_in, theta, 1e-12);
   ASSERT_EQ(sol.profile.size(), 101u);
   EXPECT_GT(sol.pressure_out / sol.pressure_in, 1e6);  // six decades
   for (const ProfilePoint& p : sol.profile) {
-    const double exact = in.pressure_in * std::exp(a * p.position);  // theory-notes eq (1.7)
+    const double exact = in.pressure_in * std::exp(a * p.position);  // eq (1.7)
     EXPECT_NEAR(p.pressure / exact, 1.0, 1e-8) << "l = " << p.position;
+    EXPECT_NEAR(p.log_pressure_gradient, a, 1e-9 * a);
   }
-  // Screw torque: p/2 [f_b W_b cos(theta) D_b / sin(theta_b) - H Wbar A cos(thetabar) Dbar / sin(thetabar)] * int P dl
-  const double c1 = 0.5 * (0.28 * c.width_barrel * std::cos(theta) * c.barrel_diameter / std::sin(c.helix_barrel) -
-                           c.depth * c.width_mean * pressure_log_gradient(theta, k) *
-                               std::cos(c.helix_mean) * c.mean_diameter / std::sin(c.helix_mean));
-  const double torque = c1 * in.pressure_in * std::expm1(a * in.geometry.length) / a;
-  EXPECT_NEAR(sol.screw_torque / torque, 1.0, 1e-8);
+  // Screw torque, eq (1.5) rearranged and integrated over P = P1 e^{a l}.
+  EXPECT_NEAR(sol.screw_torque / r.torque(theta, in.pressure_in, in.geometry.length), 1.0, 1e-8);
 }
 
 TEST(PressureProfile, OpenDischargeHasNoPressureGradient) {
@@ -99,6 +95,36 @@ TEST(PressureProfile, EndPressureModeRecoversMassFlow) {
   const PlugSolution back = solve_given_end_pressure(in, forward.pressure_out);
   EXPECT_NEAR(back.mass_flow / G, 1.0, 1e-9);
   EXPECT_NEAR(back.pressure_out / forward.pressure_out, 1.0, 1e-9);
+}
+
+// Constant coefficients in end-pressure mode have a closed form: ln(P_out/P1) = a l fixes the
+// gradient a, eq (1.6)/(1.7) the angle, eq (1.3) the mass flow. On the seed case (P1 = 1 kPa,
+// P_out = 0.1 MPa after five turns) these are the figures docs/plug-model.md §7 prints.
+TEST(PressureProfile, EndPressureModeMatchesTheConstantCoefficientClosedForm) {
+  const PlugInput in = test::seed_input();  // five turns, 0.254 m, annulus area
+  const fz::test::DarnellMolReference r;
+  const double P_out = 1.0e5;
+  const double a = std::log(P_out / in.pressure_in) / in.geometry.length;
+  const double theta = r.theta_for_dlnP_dl(a);
+  const double G = r.mass_flow(theta, r.annulus_area());
+  const double torque = r.torque(theta, in.pressure_in, in.geometry.length);
+  const PlugSolution sol = solve_given_end_pressure(in, P_out);
+  EXPECT_NEAR(sol.mass_flow / G, 1.0, 1e-8);
+  EXPECT_NEAR(sol.conveying_angle_in, theta, 1e-8 * theta);
+  EXPECT_NEAR(sol.profile.front().log_pressure_gradient, a, 1e-7 * a);
+  EXPECT_NEAR(sol.screw_torque / torque, 1.0, 1e-7);
+  // x10 per turn: 10 kPa half way.
+  const ProfilePoint& mid = sol.profile[sol.profile.size() / 2];
+  EXPECT_NEAR(mid.position, 0.127, 1e-12);
+  EXPECT_NEAR(mid.pressure / 1.0e4, 1.0, 1e-7);
+  // docs/plug-model.md §7, to the digits printed there.
+  EXPECT_NEAR(G * 3600, 49.19, 5e-3);
+  EXPECT_NEAR(theta / deg, 5.653, 5e-4);
+  EXPECT_NEAR(a, 18.13, 5e-3);
+  EXPECT_NEAR(torque, 4.72, 5e-3);
+  std::printf("seed end-pressure mode: G = %.4f kg/h, theta = %.4f deg, d lnP/dl = %.4f 1/m, "
+              "torque %.4f N m (closed form); solver G/G_closed - 1 = %.2e\n",
+              G * 3600, theta / deg, a, torque, sol.mass_flow / G - 1);
 }
 
 TEST(PressureProfile, EndPressureModeWithCompactionAndTaper) {
