@@ -123,6 +123,7 @@ TEST(Determinism, BitIdenticalForAGivenThreadCount) {
   };
   auto run = [](int threads) {
     omp_set_num_threads(threads);
+    EXPECT_EQ(omp_get_max_threads(), threads);
     auto sys = box_system(0.29, wb_law(0.5));
     // 5,040 spheres on a slightly compressed cubic lattice with random velocities: every sphere
     // is in contact from the first step, and there are more than every parallel threshold.
@@ -153,8 +154,11 @@ TEST(Determinism, BitIdenticalForAGivenThreadCount) {
     max_diff = std::max(max_diff, (one.x[k].second - two.x[k].second).norm());
   }
   // One and two threads associate the partner sums differently: they agree to rounding, which a
-  // dense packing amplifies (chaotically, but still far below a micrometre over these steps).
-  EXPECT_LT(max_diff, 1e-6);
+  // dense packing amplifies over the 1,000 steps (docs/design.md: 4e-13 m measured). Exactly 0
+  // would mean the two-thread run took the serial path: the force loop splits its rows over
+  // omp_get_max_threads() threads above 512 particles, and 5,040 are here.
+  EXPECT_GT(max_diff, 0.0) << "1 and 2 threads bit-identical: did two threads run?";
+  EXPECT_LT(max_diff, 1e-11);
   std::printf("determinism: %lu contacts, 1 vs 2 threads differ by at most %.3g m\n",
               static_cast<unsigned long>(two.contacts), max_diff);
 }
