@@ -3,6 +3,7 @@
 // conservation of the elastic case with its second-order convergence in dt.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <tuple>
 
 #include "collision_helpers.hpp"
@@ -63,15 +64,28 @@ TEST_P(Restitution, LinearDashpotMatchesInputWithoutForceLimit) {
   EXPECT_NEAR(wall_restitution(law, v, frac), e, 0.01 * e);
 }
 
-TEST_P(Restitution, LinearDashpotForceLimitOnlyRaisesRestitution) {
-  // With the LIGGGHTS-style limit (no attractive dashpot force) the contact ends early, while
-  // the dashpot would still be dissipating: e is higher than the input, never lower.
+// With the LIGGGHTS-style limit (no attractive dashpot force) the contact ends when the total
+// normal force k d + c d' reaches zero, before the overlap d does, while the dashpot would still
+// be dissipating: e is higher than the input. For the linear oscillator d = (v/w_d) e^{-s t}
+// sin(w_d t) (s = zeta w0, w_d = w0 sqrt(1 - zeta^2)) the force is -m d'', zero at
+// w_d t* = pi - 2 asin(zeta), where the separation speed is v e^{-s t*} (derived here):
+// e_cut = e exp(2 zeta asin(zeta) / sqrt(1 - zeta^2)), with zeta = -ln e / sqrt(pi^2 + ln^2 e).
+Real restitution_with_force_limit(Real e) {
+  if (e >= 1) return 1;
+  const Real ln_e = std::log(e);
+  const Real zeta = -ln_e / std::sqrt(M_PI * M_PI + ln_e * ln_e);
+  return e * std::exp(2 * zeta * std::asin(zeta) / std::sqrt(1 - zeta * zeta));
+}
+
+TEST_P(Restitution, LinearDashpotForceLimitRaisesRestitutionToTheCutOffValue) {
   const auto [e, v] = GetParam();
-  const Real measured = pair_restitution(linear_law(e), v, 1.0 / 50);
+  const Real cut = restitution_with_force_limit(e);
+  // The dashpot's half-step velocity costs first order in dt (as without the limit), and the
+  // step that ends the contact (the force turning negative) is resolved to a step: 1/1000 of the
+  // contact time for all e.
+  const Real measured = pair_restitution(linear_law(e), v, 1.0 / 1000);
+  EXPECT_NEAR(measured, cut, 0.01 * cut) << "input e = " << e;
   EXPECT_GE(measured, e * 0.999);
-  if (e == 1.0) {
-    EXPECT_NEAR(measured, 1.0, 0.01);
-  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SpeedsOverTwoDecades, Restitution,
