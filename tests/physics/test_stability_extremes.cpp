@@ -519,15 +519,27 @@ void PrintTo(const Carried& x, std::ostream* os) { *os << "k1 " << x.k1 << " P "
 
 class CarriedBackPressure : public ::testing::TestWithParam<Carried> {};
 
+// The bed still rings after the ramp; its mean load over 20 ms is within this share of P A
+constexpr Real kCarriedTolerance = 0.01;  // measured: +0.045 % (10 kPa), +0.006 % (100 kPa)
+
 TEST_P(CarriedBackPressure, RunsWithOverlapBelowTheGuard) {
   const Carried x = GetParam();
   const auto t0 = std::chrono::steady_clock::now();
   Compressed c = compressed_column(x.k1, x.pressure);
   Real overlap_max = 0;
+  // The x- wall's reaction averaged over the last 20 ms (the ramp ends at 20 ms): the bed carries
+  // the zone's force to it, walls frictionless, so it is P A plus the bed's weight.
+  Real reaction_sum = 0;
+  std::size_t reaction_n = 0;
   while (c.sys.time() < 0.05) {
     c.sys.step();
     overlap_max = std::max(overlap_max, c.sys.stats().max_overlap_fraction);
+    if (c.sys.time() > 0.03) reaction_sum += -c.sys.walls()[0].reaction_force.x(), ++reaction_n;
   }
+  Real weight = 0;
+  for (const auto m : c.sys.particles().mass) weight += m * kG;
+  const Real PA = x.pressure * c.zone->params().area;
+  const Real carried = reaction_sum / static_cast<Real>(reaction_n);
   std::printf(
       "%.3g kPa, k1 = %.0f N/m, dt %.3g s: ran %.3g s, zone holds %zu pellets at P = %.3g kPa, "
       "x- wall reaction %.3g N (P A = %.3g N), max overlap %.4f d, outside %zu; %.1f s\n",
@@ -535,8 +547,16 @@ TEST_P(CarriedBackPressure, RunsWithOverlapBelowTheGuard) {
       1e-3 * c.zone->last().pressure, -c.sys.walls()[0].reaction_force.x(),
       c.zone->last().pressure * c.zone->params().area, overlap_max, outside_column(c.sys),
       seconds_since(t0));
+  std::printf("  carried: x- wall %.5g N (mean of the last 20 ms) = P A %.5g N + weight %.4g N "
+              "%+.3g %%; zone force %.5g N, coverage %.4f\n",
+              carried, PA, weight, 100 * (carried / (PA + weight) - 1), c.zone->last().applied_force,
+              c.zone->last().coverage);
   EXPECT_DOUBLE_EQ(c.zone->last().pressure, x.pressure);
   EXPECT_GT(c.zone->last().pellets, 0u);
+  // A full layer in the zone: it applies exactly -P A, and the bed carries it to the far wall.
+  EXPECT_DOUBLE_EQ(c.zone->last().coverage, 1.0);
+  EXPECT_NEAR(c.zone->last().applied_force, -PA, 1e-9 * PA);
+  EXPECT_NEAR(carried, PA + weight, kCarriedTolerance * PA);
   EXPECT_LT(overlap_max, kGuard);
   EXPECT_EQ(outside_column(c.sys), 0u);
   EXPECT_TRUE(ledger_balanced(c.sys));
