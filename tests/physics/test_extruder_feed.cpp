@@ -1,6 +1,7 @@
 // The hopper feed: pellets inserted per 90 degrees of screw rotation equal the declared rate at
 // every quarter turn (the seed's 840 per 90 degrees, scaled down), a mass rate gives the declared
-// kg/h, and the pellets land in the throat without overlaps and fall into the screw.
+// kg/h, a level feed fills its layer to the fraction counting what is in it, and the pellets land
+// in the throat without overlaps and fall into the screw.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,6 +95,45 @@ TEST(ExtruderFeed, MassRateGivesTheDeclaredKilogramsPerHour) {
   EXPECT_GE(rmin, 0.9 * kR);
   EXPECT_LE(rmax, 1.1 * kR);
   EXPECT_GT(rmax - rmin, 0.15 * kR);  // the distribution is used
+}
+
+// Level mode: each batch fills the insertion layer to level_fraction, counting the pellets whose
+// centres are already in it, and inserts nothing while the layer holds that much. At a fraction
+// of 0.1 the random insertion places every pellet asked for (the 12 mm layer jams near 0.22), so
+// the counts are exact: floor((0.1 V - solid in the layer) / v_pellet).
+TEST(ExtruderFeed, LevelFillsTheLayerToItsFractionCountingThePelletsInIt) {
+  dem::HopperFeedParams fp;
+  fp.mode = dem::FeedMode::Level;
+  fp.level_fraction = 0.1;
+  dem::System sys = hopper_system(rpm_to_omega(100), fp);
+  dem::HopperFeed feed(fp, 2);
+  const dem::BoxRegion b = fp.box;
+  const Real V = (b.hi - b.lo).prod(), vp = kPi / 6 * 8 * kR * kR * kR;
+  auto solid_in_layer = [&] {
+    Real solid = 0;
+    const auto& p = sys.particles();
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if ((p.x[k].array() >= b.lo.array()).all() && (p.x[k].array() <= b.hi.array()).all())
+        solid += 4.0 / 3.0 * kPi * p.radius[k] * p.radius[k] * p.radius[k];
+    return solid;
+  };
+  const auto first = static_cast<std::uint64_t>(std::floor(0.1 * V / vp));
+  EXPECT_EQ(first, 172u);
+  EXPECT_EQ(feed.feed(sys, 0, 0), first);
+  EXPECT_EQ(feed.feed(sys, 0, 0), 0u);  // full: less than one pellet's room left
+  // 10 ms later part of the batch has fallen out of the layer: the room is what those left.
+  sys.run(1000);
+  const Real solid = solid_in_layer();
+  ASSERT_GT(solid, 0.0);
+  ASSERT_LT(solid, 0.1 * V - vp);
+  const auto second = static_cast<std::uint64_t>((0.1 * V - solid) / vp);
+  EXPECT_EQ(feed.feed(sys, 0, sys.time()), second);
+  EXPECT_LT(second, first);
+  EXPECT_EQ(feed.inserted(), first + second);
+  EXPECT_EQ(sys.ledger().inserted, first + second);
+  std::printf("level feed at 0.1: %llu, then %llu after 10 ms with %.0f pellets' worth in the layer\n",
+              static_cast<unsigned long long>(first), static_cast<unsigned long long>(second),
+              solid / vp);
 }
 
 TEST(ExtruderFeed, StopsAtTheTotal) {
