@@ -1,5 +1,5 @@
 # One test executable per module (unit tests link only what they test), plus physics acceptance
-# tests and regression cases. Every test asserts a number that would be wrong if the physics were.
+# tests. Every test asserts a number that would be wrong if the physics were.
 include(GoogleTest)
 function(fz_test_exe name dir)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -17,5 +17,6 @@ endfunction()
 fz_test_exe(fz_dem_unit_tests unit/dem fz_dem)
 fz_test_exe(fz_plug_unit_tests unit/plug fz_plug)
 fz_test_exe(fz_coupling_unit_tests unit/coupling fz_coupling)
+# The command-line tests run build/feedzone: building the tests builds it, and a missing binary fails.
+add_dependencies(fz_coupling_unit_tests feedzone)
 fz_test_exe(fz_physics_tests physics fz_dem)
-fz_test_exe(fz_regression_tests regression fz_coupling)

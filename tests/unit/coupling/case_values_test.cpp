@@ -236,7 +236,8 @@ TEST(Schema, MarkdownListsEveryKey) {
 
 TEST(Schema, CheckedInReferenceIsUpToDate) {
   std::ifstream in(std::string(FZ_SOURCE_DIR) + "/docs/parameters.md", std::ios::binary);
-  if (!in) GTEST_SKIP() << "docs/parameters.md not generated yet";
+  ASSERT_TRUE(in) << "docs/parameters.md missing: generate it with build/feedzone schema --out "
+                     "docs/parameters.md and commit it";
   std::stringstream buf;
   buf << in.rdbuf();
   EXPECT_EQ(buf.str(), schema_markdown()) << "regenerate with: build/feedzone schema";

@@ -308,7 +308,7 @@ TEST(Checkpoint, TruncatedOrCorruptFileIsRefusedWithExitTwo) {
     } catch (const CheckpointError& e) {
       EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": ", 0), 0u) << e.what();
     }
-    if (!have_binary()) continue;
+    ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
     const Result r = feedzone(tmp, fmt::format("run box.toml --from {} --out out_{}", name, name));
     EXPECT_EQ(r.code, 2) << name << ": " << r.err;
     EXPECT_NE(r.err.find("feedzone: error: " + std::string(name) + ": "), std::string::npos)
@@ -317,7 +317,7 @@ TEST(Checkpoint, TruncatedOrCorruptFileIsRefusedWithExitTwo) {
   }
 
   // --resume of a stopped run whose checkpoint is damaged.
-  if (!have_binary()) GTEST_SKIP() << "feedzone not built: command-line checks skipped";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   fs::create_directories(tmp.path() / "broken.partial");
   fs::copy_file(tmp.path() / "half.h5", tmp.path() / "broken.partial" / "checkpoint.h5");
   const Result r = feedzone(tmp, "run --resume broken");
@@ -326,7 +326,7 @@ TEST(Checkpoint, TruncatedOrCorruptFileIsRefusedWithExitTwo) {
 }
 
 TEST(Checkpoint, FromRefusesAnotherLawOrWallCountAndResumeRefusesAFinishedRun) {
-  if (!have_binary()) GTEST_SKIP() << "feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   good_checkpoint(tmp);
   Result r = feedzone(tmp, "run box.toml --from good.h5 --set contact.law=linear --out a");
@@ -358,7 +358,7 @@ TEST(Checkpoint, FromRefusesAnotherLawOrWallCountAndResumeRefusesAFinishedRun) {
 // A checkpoint of the extruder scene restored into another screw or hopper: refused by key, with
 // both values and where the case's comes from, before anything is restored or written.
 TEST(Checkpoint, FromRefusesAnotherScrewOrHopperByKey) {
-  if (!have_binary()) GTEST_SKIP() << "feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   const std::string demo = (fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml").string();
   Result r = feedzone(tmp, "run " + demo +

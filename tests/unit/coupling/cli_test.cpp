@@ -1,5 +1,6 @@
 // The built feedzone binary: `check` on a bad file exits with 2 and names the key on stderr;
-// on a good file it exits with 0 and prints ok and the hash. Skipped when the binary is not built.
+// on a good file it exits with 0 and prints ok and the hash. The test target depends on feedzone;
+// a missing binary fails.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -42,7 +43,7 @@ Result run(const TempDir& tmp, const std::string& args) {
 bool have_binary() { return fs::exists(fs::path(FZ_BINARY_DIR) / "feedzone"); }
 
 TEST(Cli, CheckBadFileExitsTwoAndNamesTheKey) {
-  if (!have_binary()) GTEST_SKIP() << "build/feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   tmp.write("bad.toml", test::replace_line(12, "restitution = 1.5"));
   const Result r = run(tmp, "check bad.toml");
@@ -54,7 +55,7 @@ TEST(Cli, CheckBadFileExitsTwoAndNamesTheKey) {
 }
 
 TEST(Cli, CheckGoodFilePrintsOkAndHash) {
-  if (!have_binary()) GTEST_SKIP() << "build/feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   tmp.write("good.toml", test::base_case());
   const Result r = run(tmp, "check good.toml --set contact.restitution=0.9");
@@ -64,7 +65,7 @@ TEST(Cli, CheckGoodFilePrintsOkAndHash) {
 }
 
 TEST(Cli, BadSetAndBadUsageExitTwo) {
-  if (!have_binary()) GTEST_SKIP() << "build/feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   tmp.write("good.toml", test::base_case());
   Result r = run(tmp, "check good.toml --set particles.densty=1");
@@ -81,7 +82,7 @@ TEST(Cli, BadSetAndBadUsageExitTwo) {
 }
 
 TEST(Cli, RunRefusesAnExistingOutputFolder) {
-  if (!have_binary()) GTEST_SKIP() << "build/feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   tmp.write("good.toml", test::base_case());
   fs::create_directories(tmp.path() / "results" / "good");
@@ -93,7 +94,7 @@ TEST(Cli, RunRefusesAnExistingOutputFolder) {
 }
 
 TEST(Cli, VersionAndSchema) {
-  if (!have_binary()) GTEST_SKIP() << "build/feedzone not built";
+  ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   Result r = run(tmp, "--version");
   EXPECT_EQ(r.code, 0);

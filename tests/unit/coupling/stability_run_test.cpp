@@ -88,7 +88,7 @@ TEST(StabilityRun, TimeStepAboveTheLimitIsRefusedBeforeAnythingIsWritten) {
 
   // The binary says it with exit code 2 and writes nothing.
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
-  if (!fs::exists(exe)) GTEST_SKIP() << "feedzone not built: exit-code check skipped";
+  ASSERT_TRUE(fs::exists(exe)) << exe << " missing: the test target depends on feedzone";
   const std::string cmd = fmt::format("cd '{}' && '{}' run fast.toml --out cli >/dev/null 2>err",
                                       tmp.path().string(), exe.string());
   const int status = std::system(cmd.c_str());

@@ -254,7 +254,8 @@ int feedzone(const TempDir& tmp, const std::string& args, std::string& err) {
 }
 
 TEST(SweepCli, ArgumentErrorsExitTwoWithAMessage) {
-  if (!fs::exists(fs::path(FZ_BINARY_DIR) / "feedzone")) GTEST_SKIP() << "feedzone not built";
+  ASSERT_TRUE(fs::exists(fs::path(FZ_BINARY_DIR) / "feedzone"))
+      << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
   std::string err;
   EXPECT_EQ(feedzone(tmp, "sweep '" + kCase.string() + "' --out s", err), 2);
