@@ -13,6 +13,7 @@
 #include "coupling/feed_section.hpp"
 #include "coupling/handoff/plug_handoff.hpp"
 #include "coupling/output/summary.hpp"
+#include "tests/darnell_mol_reference.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {
@@ -89,13 +90,23 @@ TEST(Handoff, SolvesTheSectionFromTheTransitionWithTheDemValues) {
   EXPECT_EQ(h.solution.pressure_in, 800.0);
   EXPECT_EQ(h.solution.mass_flow, 0.0125);
   EXPECT_DOUBLE_EQ(h.solution.profile.front().bulk_density, 0.555 * 945.0);
-  // Open-discharge comparison: the seed's 0.9704 kg/h/rpm (channel area) at rho_b = 0.555*945.
+  // The expected values from the textbook formulas (tests/darnell_mol_reference.hpp) on the
+  // case's plug sections: the default flow_area "channel" (eq (1.2)), rho_b = 0.555 x 945.
+  const fz::test::DarnellMolReference ref;
+  ASSERT_DOUBLE_EQ(ref.rho, 0.555 * 945.0);
+  // Open-discharge comparison: theta0 of eq (1.6) in eq (1.3), 0.9704 kg/h/rpm (docs/coupling.md §3).
   ASSERT_TRUE(h.open_discharge.has_value());
-  EXPECT_NEAR(h.open_discharge->specific_output, 0.9704, 5e-4);
-  // 45 kg/h is below G0 = 97 kg/h: the pressure rises, exponentially (eq 1.7).
+  const double g0 = ref.specific_output(ref.theta0(), ref.channel_area());
+  EXPECT_NEAR(h.open_discharge->specific_output, g0, 1e-9 * g0);
+  EXPECT_NEAR(g0, 0.9704, 5e-5);
+  // 45 kg/h is below G0 = 97 kg/h: the pressure rises, exponentially (eq 1.7), at the gradient
+  // of the angle that carries G.
+  const double a = ref.dlnP_dl(ref.theta_for_mass_flow(0.0125, ref.channel_area()));
   const double g = h.solution.profile.front().log_pressure_gradient;
-  EXPECT_GT(g, 0);
-  EXPECT_NEAR(std::log(h.pressure_out() / 800.0), g * (0.508 - 0.1524), 1e-7);
+  EXPECT_NEAR(g, a, 1e-9 * a);
+  const double P_end = 800.0 * std::exp(a * (0.508 - 0.1524));
+  EXPECT_NEAR(h.pressure_out() / P_end, 1.0, 1e-7);
+  EXPECT_NEAR(P_end, 4.68e5, 0.005e5);  // docs/coupling.md §3
   std::printf("hand-off: G = 45 kg/h from x = 0.1524 m at 800 Pa -> %.6g Pa at 0.508 m; open "
               "discharge %.4f kg/h/rpm\n",
               h.pressure_out(), h.open_discharge->specific_output);
@@ -126,8 +137,11 @@ TEST(Handoff, EndPressureFeedbackIsTheExactExponential) {
   const InterfaceState s = interface_from_dem(0.0125, 0.555, 945.0, 800.0, 0.1524);
   const HandoffResult h = side.hand_off(s);
   const double P_b = side.boundary_pressure(s, h);
-  const double g = h.solution.profile.front().log_pressure_gradient;  // constant: d ln P / dl
-  EXPECT_NEAR(std::log(P_b), std::log(1.0e5) - g * (0.508 - 0.254), 1e-7);
+  const fz::test::DarnellMolReference ref;  // channel area, rho_b = 0.555 x 945
+  const double a = ref.dlnP_dl(ref.theta_for_mass_flow(0.0125, ref.channel_area()));
+  const double expected = 1.0e5 * std::exp(-a * (0.508 - 0.254));
+  EXPECT_NEAR(P_b / expected, 1.0, 1e-7);
+  EXPECT_NEAR(expected, 1056.0, 0.5);  // docs/coupling.md §3
   std::printf("end-pressure feedback: P(0.254 m) = %.6g Pa for 1e5 Pa at 0.508 m, G = 45 kg/h\n",
               P_b);
 }

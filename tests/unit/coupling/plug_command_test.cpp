@@ -1,6 +1,7 @@
 // `feedzone plug` at the command level (run_plug_command on case files in a temporary folder):
 // the seed case exits 0 and its summary.json holds the headline figures, with the open-discharge
-// specific output equal to theory-notes eq (1.3) computed here from the geometry alone; every bad
+// specific output equal to eq (1.3) computed here from the geometry alone, and the back-pressure
+// headline (docs/plug-model.md §7) equal to the constant-coefficient closed form; every bad
 // input the issue lists exits 2 with a message naming the input (file:line:key where the case
 // gives it) and leaves no output folder behind.
 #include "coupling/plug_command.hpp"
@@ -18,6 +19,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/dem_scene.hpp"
+#include "tests/darnell_mol_reference.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {
@@ -99,7 +101,8 @@ void expect_refused(const std::string& case_text, const std::vector<std::string>
   EXPECT_FALSE(fs::exists(out.string() + ".partial")) << "staging folder left for a refused case";
 }
 
-// theory-notes §1.1–1.3 for the seed geometry, written out here independently of fz::plug:
+// Darnell & Mol (1956) / Tadmor & Klein (1970) for the seed geometry (docs/plug-model.md §1-§3),
+// written out here independently of fz::plug:
 // helix angles, widths, K and M0 of eq (1.6), theta0 from its explicit solution, and the
 // open-discharge specific output of eq (1.3), 60 rho_b pi^2 H D_b (D_b - H) F(theta0) [kg/h/rpm].
 struct SeedTheory {
@@ -139,8 +142,11 @@ TEST(PlugCommand, SeedCaseSummaryHoldsTheClosedFormOpenDischargeOutput) {
   EXPECT_EQ(j.at("case").at("hash").get<std::string>(), Case::load(seed_case).hash());
 
   const SeedTheory t;
-  EXPECT_NEAR(t.K, 0.57556, 5e-6);  // the figures theory-notes §1.4 quotes
+  EXPECT_NEAR(t.K, 0.57556, 5e-6);  // the figures docs/plug-model.md §3 quotes
   EXPECT_NEAR(t.M0, 0.75297, 5e-6);
+  const fz::test::DarnellMolReference ref;  // the same formulas, the second copy the plug tests use
+  EXPECT_NEAR(t.K, ref.K(), 1e-14);
+  EXPECT_NEAR(t.M0, ref.M0(), 1e-14);
   const auto& od = j.at("open_discharge");
   EXPECT_NEAR(od.at("specific_output_kg_per_h_per_rpm").get<double>(), t.specific_output,
               1e-9 * t.specific_output);
@@ -148,6 +154,36 @@ TEST(PlugCommand, SeedCaseSummaryHoldsTheClosedFormOpenDischargeOutput) {
   // A back pressure above P1 needs theta below theta0: less than the open-discharge output.
   EXPECT_LT(j.at("specific_output_kg_per_h_per_rpm").get<double>(), t.specific_output);
   EXPECT_TRUE(contains(r.out, "G0/N = 1.0874 kg/h/rpm")) << r.out;
+}
+
+// The back-pressure headline of docs/plug-model.md §7: P1 = 1 kPa to P_out = 0.1 MPa over five
+// turns with constant coefficients is P = P1 e^{a l}, a = ln(100)/0.254 m; the angle follows from
+// eq (1.6) with M = M0 + B a sin(thetabar), G from eq (1.3), the torque from eq (1.5).
+TEST(PlugCommand, SeedBackPressureHeadlineIsTheClosedForm) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_plug(seed_case, out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  const fz::test::DarnellMolReference ref;  // the seed case's inputs (plug-table2.toml)
+  ASSERT_EQ(j.at("flow_area"), "annulus");
+  const double a = std::log(1e5 / 1e3) / 0.254;
+  const double theta = ref.theta_for_dlnP_dl(a);
+  const double G = ref.mass_flow(theta, ref.annulus_area()) * 3600;
+  const double torque = ref.torque(theta, 1e3, 0.254);
+  EXPECT_NEAR(j.at("mass_flow_kg_per_h").get<double>(), G, 1e-7 * G);
+  EXPECT_NEAR(j.at("conveying_angle_deg").get<double>(), theta * 180 / std::numbers::pi, 1e-6);
+  EXPECT_NEAR(j.at("screw_torque_N_m").get<double>(), torque, 1e-6 * torque);
+  EXPECT_NEAR(j.at("open_discharge").at("K").get<double>(), ref.K(), 1e-12);
+  EXPECT_NEAR(j.at("open_discharge").at("M0").get<double>(), ref.M0(), 1e-12);
+  EXPECT_NEAR(j.at("open_discharge").at("B_m").get<double>(), ref.B(), 1e-14);
+  // The figures as docs/plug-model.md §7 prints them.
+  EXPECT_NEAR(G, 49.19, 5e-3);
+  EXPECT_NEAR(theta * 180 / std::numbers::pi, 5.653, 5e-4);
+  EXPECT_NEAR(a, 18.13, 5e-3);
+  EXPECT_NEAR(torque, 4.72, 5e-3);
+  // With the flights' volume removed (eq (1.2)) the open discharge is the case header's 0.9704.
+  EXPECT_NEAR(ref.specific_output(ref.theta0(), ref.channel_area()), 0.9704, 5e-5);
 }
 
 TEST(PlugCommand, PressureOutEqualToPressureInIsOpenDischarge) {
@@ -323,7 +359,7 @@ TEST(PlugCommand, PlugAndDemCasesBothValidateAgainstTheOneSchema) {
 
 TEST(PlugCommand, FeedzoneCheckAcceptsThePlugCase) {
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
-  if (!fs::exists(exe)) GTEST_SKIP() << "build/feedzone not built";
+  ASSERT_TRUE(fs::exists(exe)) << exe << " missing: the test target depends on feedzone";
   TempDir tmp;
   const fs::path out = tmp.path() / "stdout", err = tmp.path() / "stderr";
   const std::string cmd = "'" + exe.string() + "' check '" + seed_case.string() + "' >'" +
