@@ -96,6 +96,7 @@ TEST(OutputDir, FailedRunKeepsOldResultsAndPartialOnes) {
       throw std::runtime_error("the integrator blew up");
     } catch (const std::exception& e) {
       out.fail(e);
+      ADD_FAILURE() << "OutputDir::fail returned instead of throwing";
     }
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
@@ -118,6 +119,7 @@ TEST(OutputDir, FailureBeforeAnythingIsWrittenLeavesNoStaging) {
       throw InputError({"x.toml:1:1: run.dt = 1 is above the stable limit"});
     } catch (const std::exception& e) {
       out.fail(e);
+      ADD_FAILURE() << "OutputDir::fail returned instead of throwing";
     }
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "x.toml:1:1: run.dt = 1 is above the stable limit");

@@ -12,6 +12,7 @@
 // Three runs of ~2e7 particle-steps each, ~15 s apiece on one core.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -86,6 +87,10 @@ TEST(TransitionMonotonicity, HigherBackPressureNeverMovesThePlugDownstream) {
   // (the largest coordination reached) grows with the pressure.
   ASSERT_TRUE(runs.back().x_LD.has_value()) << "no plug at 3 kPa";
   EXPECT_GT(runs[2].max_coordination, runs[0].max_coordination + 0.5);
+  // The pairwise comparison below skips pairs whose lower pressure found none: it compares two
+  // locations only if at least two runs found a plug.
+  const auto found = std::count_if(runs.begin(), runs.end(), [](const Located& r) { return r.x_LD.has_value(); });
+  ASSERT_GE(found, 2) << "fewer than two runs found a plug: nothing to compare";
   // A plug where none formed downstream is not allowed either: once found, it stays found.
   for (std::size_t i = 0; i < runs.size(); ++i)
     for (std::size_t j = i + 1; j < runs.size(); ++j) {

@@ -1,7 +1,8 @@
 // The plug-onset detector (coupling/transition/transition_detector.*): a planted step in packing
 // and coordination is found within one bin; one noisy bin above the thresholds is not a plug;
 // a profile below the thresholds gives "none" with the right maxima and where; the spread of the
-// location between windows enters the uncertainty, in quadrature with half a bin width.
+// location between windows enters the uncertainty, in quadrature with half a bin width; a bin
+// exactly at the thresholds passes, a NaN inside a plug run breaks it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,6 +107,55 @@ TEST(Transition, BelowTheThresholdsIsNoneWithTheRightMaxima) {
   EXPECT_NEAR(r.max_coordination_x, a.x[41], 1e-12);
   EXPECT_NE(r.describe().find("none inside the DEM domain"), std::string::npos);
   EXPECT_NE(r.describe().find("0.57"), std::string::npos);
+}
+
+// The thresholds are inclusive (packing >= min_packing, coordination >= min_coordination): a plug
+// whose first bin sits exactly at both defaults starts there; a hair below, one bin later.
+TEST(Transition, ABinExactlyAtTheThresholdsPasses) {
+  const TransitionCriteria c;
+  ASSERT_EQ(c.min_packing, 0.58);
+  ASSERT_EQ(c.min_coordination, 4.5);
+  const double x_step = 3.0 * kLead;
+  const int first = static_cast<int>(std::lround(x_step / kWidth));  // bin 24 starts at 3 turns
+  AxialProfile w = stepped(x_step, "at");
+  ASSERT_EQ(w.packing[first], 0.61);
+  ASSERT_EQ(w.packing[first - 1], loose("x").packing[first - 1]);
+  w.packing[first] = 0.58, w.coordination[first] = 4.5;
+  const auto at = detect_transition({w}, c, kScale);
+  ASSERT_TRUE(at.found) << at.describe();
+  EXPECT_NEAR(at.x, w.x[first], 1e-12);
+  AxialProfile p = w;
+  p.packing[first] = std::nextafter(0.58, 0.0);
+  const auto below_packing = detect_transition({p}, c, kScale);
+  ASSERT_TRUE(below_packing.found);
+  EXPECT_NEAR(below_packing.x, w.x[first + 1], 1e-12);
+  AxialProfile z = w;
+  z.coordination[first] = std::nextafter(4.5, 0.0);
+  const auto below_coordination = detect_transition({z}, c, kScale);
+  ASSERT_TRUE(below_coordination.found);
+  EXPECT_NEAR(below_coordination.x, w.x[first + 1], 1e-12);
+}
+
+// A NaN (an empty bin) inside a plug breaks the run: it neither passes nor is skipped over. The
+// plug from 3 turns with a NaN packing in its third bin leaves a run of two bins (1/4 turn, short
+// of the half-turn sustain length) and the run after the NaN, which is where the onset lands.
+TEST(Transition, ANaNInsideAPlugRunBreaksTheRun) {
+  const double x_step = 3.0 * kLead;
+  const int first = static_cast<int>(std::lround(x_step / kWidth));
+  for (const auto onset : {TransitionCriteria::Onset::first, TransitionCriteria::Onset::persistent}) {
+    TransitionCriteria c;
+    c.onset = onset;
+    AxialProfile w = stepped(x_step, "nan");
+    ASSERT_TRUE(detect_transition({w}, c, kScale).found);
+    EXPECT_NEAR(detect_transition({w}, c, kScale).x, w.x[first], 1e-12);
+    w.packing[first + 2] = std::nan("");
+    const auto r = detect_transition({w}, c, kScale);
+    ASSERT_TRUE(r.found) << r.describe();
+    EXPECT_NEAR(r.x, w.x[first + 3], 1e-12);
+    AxialProfile zc = stepped(x_step, "nan z");
+    zc.coordination[first + 2] = std::nan("");
+    EXPECT_NEAR(detect_transition({zc}, c, kScale).x, w.x[first + 3], 1e-12);
+  }
 }
 
 TEST(Transition, WindowSpreadEntersTheUncertainty) {
