@@ -161,10 +161,17 @@ TEST(ExtruderScrew, TwoThousandPelletsAt300RpmNoEscapesLedgerBalancedConveyed) {
   EXPECT_EQ(sys.ledger().inserted, 2000u);
   EXPECT_EQ(sys.particles().size(), 2000u);
   EXPECT_EQ(sys.ledger().discharged, 0u);
-  // Conveyed towards +x: net crossings positive, and no more than the flights' own axial advance
-  // (2 leads in 2 revolutions: every pellet crossing the period end once).
-  EXPECT_GT(sys.ledger().period_crossings, 0);
-  EXPECT_LE(sys.ledger().period_crossings, 2000);
+  // Conveyed towards +x. Bounds from kinematics: no more than the flights' own axial advance (2
+  // leads in 2 revolutions: every pellet crossing the period end once), and, as the single pellet
+  // above shows, a pellet held on the barrel by the pushing flank advances L + b dtheta per
+  // revolution with a climb |dtheta| < pi/2, at least 3/4 of a lead: 1,500 crossings.
+  const auto crossings = sys.ledger().period_crossings;
+  EXPECT_GE(crossings, 1500);
+  EXPECT_LE(crossings, 2000);
+  // Regression value inside those bounds: 1,771 when docs/stability.md was measured, 1,763 after
+  // later engine changes with the same inputs (one thread, seed 7). The bed's flow is chaotic:
+  // any change of rounding moves the count by a few tenths of a percent, so the band is +-4 %.
+  EXPECT_NEAR(static_cast<double>(crossings), 1767.0, 70.0);
 }
 
 TEST(ExtruderScrew, EscapeGuardFindsAPelletInsideTheFlight) {
