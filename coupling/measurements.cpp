@@ -154,13 +154,16 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   across.x_position = c.real("output.across_LD") * barrel_diameter_;
   across.n_w = static_cast<int>(c.integer("output.across_bins"));
   across.ds = along.ds;
-  const double half = 0.5 * along.ds * frame_->helix_b();
-  if (!(across.x_position - half > frame_->x0() && across.x_position + half < frame_->x1()))
+  // The observer's own margin (dem/observers/channel_profile.cpp): half a pitch and half a bin.
+  const double half = frame_->pitch() / 2 + frame_->helix_b() * along.ds / 2;
+  if (!(across.x_position - half >= frame_->x0() && across.x_position + half <= frame_->x1()))
     throw InputError({fmt::format(
         "{}: output.across_LD = {} puts the across-channel window at x = {:.4g} m, not inside the "
-        "screw's flights ({:.4g} .. {:.4g} m)",
+        "screw's flights ({:.4g} .. {:.4g} m) with half a pitch and half a bin to spare; "
+        "allowed: {:.4g} <= across_LD <= {:.4g}",
         c.where("output.across_LD"), c.real("output.across_LD"), across.x_position, frame_->x0(),
-        frame_->x1())});
+        frame_->x1(), (frame_->x0() + half) / barrel_diameter_,
+        (frame_->x1() - half) / barrel_diameter_)});
   across_.emplace(*frame_, across, fields);
 
   // Transition windows for the coupling: whole observations, so that a window's length does not
