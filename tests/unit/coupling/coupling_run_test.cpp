@@ -3,11 +3,13 @@
 // discharge, a fraction of a revolution): one-way writes the feed-section keys and the plug
 // profile; the hand-off values in summary.json are the DEM's measured values (read back from
 // results.h5 and its time series, exact); two-way stops with the iteration-limit message and its
-// history (exit 1, results written) or converges under loose tolerances. Each run is a few
+// history (exit 1, results written) under a tolerance no run can meet, and with unit tolerances
+// stops at the second run with the residuals as defined. Each run is a few
 // seconds on one core. Monotonicity over back pressure: transition_monotonicity_test.cpp (a
 // denser case, one revolution) and the sweep of cases/seed/feed-section.toml (docs/coupling.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -18,7 +20,9 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/handoff/plug_handoff.hpp"
+#include "coupling/checkpointing.hpp"
 #include "coupling/run_case.hpp"
+#include "tests/darnell_mol_reference.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {
@@ -37,7 +41,7 @@ std::string small_case(const std::string& coupling_extra, double pressure = 20.0
          "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\n"
          "[kinematics]\nrpm = 100.0\n"
          "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
-         "across_LD = 1.0\nsnapshot_every_turns = 0\n" +
+         "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n" +
          test::seed_channel_coupled(0.1016, pressure, 40.0) +
          "[coupling]\nwindows = 2\n" +
          (coupling_extra.find("window_revolutions") == std::string::npos
@@ -93,38 +97,55 @@ TEST(CouplingRun, OneWayWritesTheFeedSectionKeysAndThePlugProfile) {
   EXPECT_EQ(c["mode"], "one_way");
   EXPECT_TRUE(c["converged"].get<bool>());
   EXPECT_EQ(c["transition"]["windows"], 2);
-  // Found: a number with its uncertainty; none: null for both, the maxima reported.
-  if (c["transition"]["found"].get<bool>()) {
-    EXPECT_TRUE(s["transition_location_LD"].is_number());
-    EXPECT_GT(s["transition_uncertainty_LD"].get<double>(), 0);
-  } else {
-    EXPECT_TRUE(s["transition_location_LD"].is_null());
-    EXPECT_TRUE(s["transition_uncertainty_LD"].is_null());
-    EXPECT_GT(c["transition"]["max_packing"].get<double>(), 0);
-    EXPECT_EQ(c["interface"]["source"], "fallback");
-    EXPECT_DOUBLE_EQ(c["interface"]["position_m"].get<double>(), 0.1016 - 0.012);
-  }
+  // 300 pellets over two leads fill a fifth of the channel: no bin reaches the packing 0.58 of a
+  // plug, so the run takes the "none" branch (deterministic: one thread, fixed seed). None: null
+  // for both, the maxima reported, the hand-off at the zone's upstream face.
+  ASSERT_FALSE(c["transition"]["found"].get<bool>()) << c["transition"].dump(2);
+  EXPECT_TRUE(s["transition_location_LD"].is_null());
+  EXPECT_TRUE(s["transition_uncertainty_LD"].is_null());
+  const double max_packing = c["transition"]["max_packing"].get<double>();
+  EXPECT_GT(max_packing, 0.05);
+  EXPECT_LT(max_packing, 0.58);
+  EXPECT_EQ(c["interface"]["source"], "fallback");
+  EXPECT_DOUBLE_EQ(c["interface"]["position_m"].get<double>(), 0.1016 - 0.012);
   // The zone reports what it applied: P A times the share of the face its pellets cover.
   const json& bp = s["back_pressure"];
   EXPECT_DOUBLE_EQ(bp["target_pressure_Pa"].get<double>(), 20.0);
   EXPECT_DOUBLE_EQ(bp["applied_pressure_Pa"].get<double>(), 20.0);  // ramp over by 0.05 s
-  if (bp["pellets_in_zone"].get<int>() > 0) {
-    const double cover = bp["coverage"].get<double>();
-    EXPECT_GT(cover, 0.0);
-    EXPECT_LE(cover, 1.0);
-    EXPECT_NEAR(bp["applied_force_N"].get<double>(), -20.0 * bp["area_m2"].get<double>() * cover,
-                1e-12);
+  ASSERT_GT(bp["pellets_in_zone"].get<int>(), 0) << bp.dump(2);
+  const double cover = bp["coverage"].get<double>();
+  EXPECT_GT(cover, 0.0);
+  EXPECT_LE(cover, 1.0);
+  EXPECT_NEAR(bp["applied_force_N"].get<double>(), -20.0 * bp["area_m2"].get<double>() * cover,
+              1e-12);
+  // The plug section from the fallback interface: its pressure there is the DEM's stress of the
+  // window-mean bin, and the plug carries it to the end of the four leads.
+  ASSERT_TRUE(s["pressure_at_transition_Pa"].is_number()) << s.dump(2);
+  EXPECT_GT(s["pressure_at_transition_Pa"].get<double>(), 0);
+  EXPECT_GT(s["pressure_end_Pa"].get<double>(), 0);
+  EXPECT_DOUBLE_EQ(c["plug"]["section_start_m"].get<double>(), 0.1016 - 0.012);
+  EXPECT_DOUBLE_EQ(c["plug"]["section_end_m"].get<double>(), 0.2032);
+  EXPECT_EQ(c["plug"]["pressure_in_Pa"], s["pressure_at_transition_Pa"]);
+  EXPECT_EQ(c["interface"]["stress_Pa"], s["pressure_at_transition_Pa"]);
+  // ... and in closed form (constant coefficients): P_end = sigma exp(a (0.2032 m - x_i)), with
+  // a = d lnP/dl at the angle that carries the DEM's G at the DEM's bulk density (eq (1.3),
+  // (1.6), (1.7); the default coupling.bulk_density = "dem", flow_area "channel").
+  {
+    fz::test::DarnellMolReference at_dem;
+    at_dem.rho = c["interface"]["bulk_density_kg_per_m3"].get<double>();
+    const double G = c["interface"]["mass_flow_kg_per_s"].get<double>();
+    const double a = at_dem.dlnP_dl(at_dem.theta_for_mass_flow(G, at_dem.channel_area()));
+    const double P_end = s["pressure_at_transition_Pa"].get<double>() *
+                         std::exp(a * (0.2032 - c["interface"]["position_m"].get<double>()));
+    EXPECT_NEAR(s["pressure_end_Pa"].get<double>() / P_end, 1.0, 1e-6);
   }
-  // The plug section from the interface: its pressure at the interface is the DEM's stress, the
-  // comparison with the plug's own open discharge is there.
-  if (s["pressure_at_transition_Pa"].is_number()) {
-    EXPECT_GT(s["pressure_end_Pa"].get<double>(), 0);
-    EXPECT_DOUBLE_EQ(c["plug"]["section_end_m"].get<double>(), 0.2032);
-    EXPECT_EQ(c["plug"]["pressure_in_Pa"], s["pressure_at_transition_Pa"]);
-  }
+  // The plug's own open discharge for this extruder: theta0 of eq (1.6) in eq (1.3) with the
+  // flights' volume removed (eq (1.2), the default flow_area) at rho_b = 524.475 kg/m^3.
+  const fz::test::DarnellMolReference ref;
+  const double g0 = ref.specific_output(ref.theta0(), ref.channel_area());
   EXPECT_NEAR(c["plug_open_discharge"]["case_bulk_density"]["specific_output_kg_per_h_per_rpm"]
                   .get<double>(),
-              0.9704, 5e-4);  // the seed's Darnell–Mol G0/N, channel area (plug-table2.toml)
+              g0, 1e-9 * g0);
   EXPECT_TRUE(std::filesystem::exists(r.dir / "results.h5"));
   std::printf("one-way: %s; G = %.4g kg/h; interface %.4g Pa at x = %.4g m; plug end %s Pa\n",
               c["transition"]["describe"].get<std::string>().c_str(),
@@ -171,39 +192,101 @@ TEST(CouplingRun, HandoffValuesInTheSummaryAreTheDemsMeasuredValues) {
   EXPECT_GT(st.mass_flow, 0);
 }
 
+// A pressure tolerance of 1e-12 cannot be met by a DEM at 300 pellets: the limit is certain.
 TEST(CouplingRun, TwoWayStopsAtTheIterationLimitWithTheHistory) {
   TempDir tmp;
-  const Ran r = run(tmp, "two", small_case("mode = \"two_way\"\nmax_iterations = 2\n"));
+  const Ran r = run(tmp, "two", small_case("mode = \"two_way\"\nmax_iterations = 2\n"
+                                           "pressure_tolerance = 1e-12\n"));
   const json& s = r.summary;
   const json& c = s["coupling"];
-  if (c["converged"].get<bool>()) {  // converged in two runs: allowed, then exit 0
-    EXPECT_EQ(r.rc, 0);
-  } else {
-    EXPECT_EQ(r.rc, 1) << s.dump(2);
-    const std::string e = c["error"].get<std::string>();
-    EXPECT_NE(e.find("did not converge in max_iterations = 2"), std::string::npos) << e;
-    EXPECT_NE(e.find("lower the relaxation or raise max_iterations"), std::string::npos) << e;
-  }
+  EXPECT_EQ(r.rc, 1) << s.dump(2);
+  EXPECT_FALSE(c["converged"].get<bool>());
+  ASSERT_TRUE(c.contains("error")) << c.dump(2);
+  const std::string e = c["error"].get<std::string>();
+  EXPECT_NE(e.find("did not converge in max_iterations = 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("lower the relaxation or raise max_iterations"), std::string::npos) << e;
   EXPECT_EQ(s["coupling_iterations"], 2);
   ASSERT_TRUE(c["history"].contains("1"));
   // The second run is at the relaxed pressure P_0 + 0.5 (P_plug,0 - P_0), for a further
-  // windows x window_revolutions = 0.2 turns.
+  // windows x window_revolutions = 0.2 turns plus half an observation interval (12 deg / 2 =
+  // 1/60 turn, so that rounding of the summed angle cannot cost the last observation), rounded up
+  // to whole steps of omega dt = 6.7e-5 turns.
   const json& h0 = c["history"]["0"];
   const json& h1 = c["history"]["1"];
   EXPECT_NEAR(h1["back_pressure_Pa"].get<double>(),
               std::max(0.0, 20.0 + 0.5 * (h0["plug_pressure_Pa"].get<double>() - 20.0)), 1e-9);
-  EXPECT_NEAR(h1["revolutions"].get<double>(), 0.2, 0.02);
+  const double pad = 0.5 * 12.0 / 360.0, step_turns = 100.0 / 60.0 * 4e-5;
+  EXPECT_GE(h1["revolutions"].get<double>(), 0.2 + pad - 1e-9);
+  EXPECT_LE(h1["revolutions"].get<double>(), 0.2 + pad + step_turns + 1e-9);
   EXPECT_EQ(c["iteration_cost"]["further_dem_runs"], 1);
-  EXPECT_TRUE(std::filesystem::exists(r.dir / "summary.json"));  // results written either way
+  EXPECT_TRUE(std::filesystem::exists(r.dir / "summary.json"));  // results written on exit 1
+  EXPECT_TRUE(std::filesystem::exists(r.dir / "results.h5"));
 }
 
-TEST(CouplingRun, TwoWayConvergesUnderLooseTolerances) {
+// Relative residuals of non-negative numbers never exceed 1 (|a - b| <= max(a, b)), so with both
+// tolerances at 1 the iteration stops at the second DEM run, the first with a mass-flow residual:
+// the test checks that stopping rule and the residuals' definitions (docs/coupling.md §4), not a
+// physical convergence.
+TEST(CouplingRun, TwoWayWithUnitTolerancesStopsAtTheSecondRunWithTheResidualsAsDefined) {
   TempDir tmp;
   const Ran r = run(tmp, "conv", small_case("mode = \"two_way\"\nmax_iterations = 3\n"
                                             "pressure_tolerance = 1.0\nmass_flow_tolerance = 1.0\n"));
   EXPECT_EQ(r.rc, 0) << r.summary.dump(2);
-  EXPECT_TRUE(r.summary["coupling"]["converged"].get<bool>());
-  EXPECT_EQ(r.summary["coupling_iterations"], 2);  // the mass-flow residual needs a second run
+  const json& c = r.summary["coupling"];
+  EXPECT_TRUE(c["converged"].get<bool>());
+  ASSERT_EQ(r.summary["coupling_iterations"], 2);
+  const json& h0 = c["history"]["0"];
+  const json& h1 = c["history"]["1"];
+  const auto rel = [](double x, double y, double floor) {
+    return std::abs(x - y) / std::max({std::abs(x), std::abs(y), floor});
+  };
+  for (const json* h : {&h0, &h1}) {
+    const double P = (*h)["back_pressure_Pa"].get<double>();
+    const double Pp = (*h)["plug_pressure_Pa"].get<double>();
+    EXPECT_NEAR((*h)["pressure_residual"].get<double>(), rel(Pp, P, 1.0), 1e-15);
+  }
+  EXPECT_TRUE(h0["mass_flow_residual"].is_null() ||
+              !std::isfinite(h0["mass_flow_residual"].get<double>()))
+      << h0.dump();
+  const double G0 = h0["mass_flow_kg_per_h"].get<double>(), G1 = h1["mass_flow_kg_per_h"].get<double>();
+  EXPECT_NEAR(h1["mass_flow_residual"].get<double>(), rel(G1, G0, 0.0), 1e-12);
+  EXPECT_LE(h1["mass_flow_residual"].get<double>(), 1.0);
+  EXPECT_LE(h1["pressure_residual"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(h1["back_pressure_Pa"].get<double>(),
+                   std::max(0.0, 20.0 + 0.5 * (h0["plug_pressure_Pa"].get<double>() - 20.0)));
+}
+
+// A coupled run stopped after a checkpoint and resumed ends with the uninterrupted run's hand-off:
+// the observers' windows, the detector's result and the plug section come out the same, bit for
+// bit (docs/checkpoint.md: equal in every key but the timings).
+TEST(CouplingRun, AStoppedCoupledRunResumesToTheUninterruptedResult) {
+  TempDir tmp;
+  std::string text = small_case("mode = \"one_way\"\n");
+  text.replace(text.find("[output]\n"), 9, "[output]\ncheckpoint_interval = 0.1\n");
+  const Ran whole = run(tmp, "whole", text);
+  ASSERT_EQ(whole.rc, 0);
+  const auto file = tmp.write("stopped.toml", text);
+  RunOptions opt;
+  opt.out_dir = tmp.path() / "stopped";
+  opt.threads = 1;
+  opt.case_path = file.string();
+  opt.after_checkpoint = [](const dem::System& sys) {
+    throw std::runtime_error("stopped at step " + std::to_string(sys.steps()));
+  };
+  EXPECT_THROW(run_case(Case::load(file), opt), std::runtime_error);
+  RunOptions resume;
+  resume.threads = 1;
+  ASSERT_EQ(resume_run(opt.out_dir, resume), 0);
+  std::ifstream in(opt.out_dir / "summary.json");
+  const json res = json::parse(in);
+  const json& ref = whole.summary;
+  for (const char* k : {"state_hash", "steps", "mass_flow_kg_per_h", "transition_location_LD",
+                        "pressure_at_transition_Pa", "pressure_end_Pa", "coupling_iterations",
+                        "back_pressure", "ledger", "screw_turns"})
+    EXPECT_EQ(res[k], ref[k]) << k;
+  for (const char* k : {"transition", "interface", "plug", "plug_open_discharge", "converged"})
+    EXPECT_EQ(res["coupling"][k], ref["coupling"][k]) << "coupling." << k;
+  EXPECT_GT(ref["coupling"]["interface"]["mass_flow_kg_per_s"].get<double>(), 0);
 }
 
 TEST(CouplingRun, TooShortARunForOneWindowExitsTwoWithTheKeyToChange) {
