@@ -2,9 +2,11 @@
 // file whose line numbers the tests rely on.
 #pragma once
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -107,6 +109,52 @@ inline std::string seed_channel_coupled(double length, double pressure, double p
          "[plug_operation]\nscrew_speed_rpm = 100.0\n"
          "[plug_friction]\nbarrel = 0.28\nscrew = 0.25\n"
          "[plug_bulk_density]\nlaw = \"constant\"\nvalue = 524.475\n";
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// The built feedzone program run in `tmp` with `args` (a shell command line's arguments): its
+// exit code, stdout and stderr. The coupling test target depends on feedzone, so a missing
+// binary is a failure.
+struct ProgramResult {
+  int code = -1;
+  std::string out, err;
+};
+
+inline ProgramResult run_feedzone(const TempDir& tmp, const std::string& args) {
+  const std::filesystem::path exe = std::filesystem::path(FZ_BINARY_DIR) / "feedzone";
+  EXPECT_TRUE(std::filesystem::exists(exe)) << exe << " missing: the test target depends on it";
+  const auto out = tmp.path() / "stdout", err = tmp.path() / "stderr";
+  const std::string cmd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' " + args +
+                          " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  ProgramResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+// 300 pellets (3 mm, Walton–Braun, seed 7) thrown down into a box of five plane walls, 1e-5 s
+// steps: in contact with each other and with the floor and side walls within 1,500 steps. Only
+// summary.json and checkpoint.h5 are written (no results.h5, no figures).
+inline std::string thrown_box_case(double duration, double checkpoint_interval = 0) {
+  return "[run]\nduration = " + std::to_string(duration) + "\ndt = 1e-5\nseed = 7\n"
+         "[output]\nsummary_only = true\ncheckpoint_interval = " +
+         std::to_string(checkpoint_interval) + "\n"
+         "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\nvelocity = [0.1, 0, -0.6]\n"
+         "[insert]\nlo = [0.0015, 0.0015, 0.0015]\nhi = [0.0285, 0.0285, 0.03]\n"
+         "[contact]\nlaw = \"walton_braun\"\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
+         "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
+         "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [1, 0, 0]\n"
+         "[[walls]]\ntype = \"plane\"\npoint = [0.03, 0, 0]\nnormal = [-1, 0, 0]\n"
+         "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
+         "[[walls]]\ntype = \"plane\"\npoint = [0, 0.03, 0]\nnormal = [0, -1, 0]\n";
 }
 
 }  // namespace fz::coupling::test
