@@ -97,9 +97,10 @@ TEST(CouplingRun, OneWayWritesTheFeedSectionKeysAndThePlugProfile) {
   EXPECT_EQ(c["mode"], "one_way");
   EXPECT_TRUE(c["converged"].get<bool>());
   EXPECT_EQ(c["transition"]["windows"], 2);
-  // 300 pellets over two leads fill a fifth of the channel: no bin reaches the packing 0.58 of a
-  // plug, so the run takes the "none" branch (deterministic: one thread, fixed seed). None: null
-  // for both, the maxima reported, the hand-off at the zone's upstream face.
+  // 300 pellets are a solid fraction of about 0.03 of two leads of channel: no bin comes near the
+  // packing 0.58 of a plug (largest 0.17), so the run takes the "none" branch (deterministic: one
+  // thread, fixed seed). None: null for both, the maxima reported, the hand-off at the zone's
+  // upstream face.
   ASSERT_FALSE(c["transition"]["found"].get<bool>()) << c["transition"].dump(2);
   EXPECT_TRUE(s["transition_location_LD"].is_null());
   EXPECT_TRUE(s["transition_uncertainty_LD"].is_null());
