@@ -11,14 +11,13 @@
 #include "coupling/bench_command.hpp"
 
 #include <chrono>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "coupling/initial/pellet_files.hpp"
 #include "dem/engine/insertion.hpp"
 #include "dem/engine/system.hpp"
 
@@ -58,30 +57,10 @@ dem::System make_system(const SettleScene& sc, bool settle_walls) {
   return sys;
 }
 
-// Reads the Atoms section of a LAMMPS granular data file: id type diameter density x y z.
+// A LAMMPS granular data file (coupling/initial/pellet_files.hpp), its pellets at rest.
 void read_lammps_bed(dem::System& sys, const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot open bed file " + file);
-  std::string line;
-  bool atoms = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("Atoms", 0) == 0) {
-      atoms = true;
-      std::getline(in, line);  // blank
-      continue;
-    }
-    if (!atoms) continue;
-    if (line.empty()) {
-      if (sys.particles().size() > 0) break;
-      continue;
-    }
-    std::istringstream ss(line);
-    long id, type;
-    Real dia, dens, x, y, z;
-    if (!(ss >> id >> type >> dia >> dens >> x >> y >> z)) break;
-    sys.add_particle(Vec3(x, y, z), Vec3::Zero(), 0.5 * dia, dens);
-  }
-  if (sys.particles().size() == 0) throw std::runtime_error("no atoms read from " + file);
+  const PelletTable t = read_pellet_file(file, PelletFormat::Liggghts);
+  for (const auto& p : t.pellets) sys.add_particle(p.x, dem::Vec3::Zero(), 0.5 * p.diameter, p.density);
 }
 
 // The LIGGGHTS screw scene: periodic along x over nturns leads, the screw turning about +x at

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "coupling/extruder_scene.hpp"
+#include "coupling/initial/initial_state.hpp"
 #include "dem/engine/insertion.hpp"
 
 namespace fz::coupling {
@@ -47,12 +48,14 @@ dem::InsertRegion make_region(const Case& c) {
                              c.real("insert.height")};
 }
 
-// Smallest pair effective mass the size distribution allows: two of the smallest spheres.
-double min_pair_mass(const Case& c) {
+// Smallest pellet mass the size distribution allows.
+double min_pellet_mass(const Case& c) {
   const double r = 0.5 * c.real("particles.diameter") * (1 - c.real("particles.diameter_spread"));
-  const double m = c.real("particles.density") * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  return 0.5 * m;
+  return c.real("particles.density") * 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }
+
+// Smallest pair effective mass the size distribution allows: two of the smallest spheres.
+double min_pair_mass(const Case& c) { return 0.5 * min_pellet_mass(c); }
 
 }  // namespace
 
@@ -63,8 +66,9 @@ DemScene build_dem_scene(const Case& c) {
   const bool extruder = c.declared("screw");
   if (!extruder) refuse_extruder_parts_without_screw(c);
   std::string missing;
+  const bool initial = c.declared("initial");  // a pellet file instead of [insert]
   for (const char* section : {"run", "particles", "insert", "contact"})
-    if (!(extruder && std::string_view(section) == "insert") && !c.declared(section))
+    if (!((extruder || initial) && std::string_view(section) == "insert") && !c.declared(section))
       missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
   if (!missing.empty())
     throw InputError({fmt::format(
@@ -102,8 +106,14 @@ DemScene build_dem_scene(const Case& c) {
   for (std::size_t k = 0; k < c.count("walls"); ++k) scene.system.add_wall(make_wall(c, k));
   if (extruder) {
     build_extruder(c, scene);
+    if (initial) {
+      const InitialState st = add_initial_state(c, scene.system, min_pellet_mass(c));
+      if (!scene.extruder->feed) scene.extruder->mean_pellet_mass = st.mean_mass;
+    }
     return scene;
   }
+  if (initial) add_initial_state(c, scene.system, min_pellet_mass(c));
+  if (!c.declared("insert")) return scene;
 
   dem::InsertRequest req;
   req.region = make_region(c);

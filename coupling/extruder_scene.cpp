@@ -16,7 +16,7 @@
 #include "coupling/output/checkpoint.hpp"
 #define FZ_EXTRUDER_HAS_CHECKPOINT 1
 #endif
-#include "dem/sources/channel_fill.hpp"
+#include "coupling/channel_fill_scene.hpp"
 
 namespace fz::coupling {
 
@@ -34,7 +34,7 @@ double ScrewSpeed::at(double t) const {
 double screw_omega(double rpm) { return -2 * std::numbers::pi * rpm / 60; }
 
 void refuse_extruder_parts_without_screw(const Case& c) {
-  for (const char* s : {"barrel", "hopper", "feed", "discharge", "periodic", "kinematics",
+  for (const char* s : {"barrel", "hopper", "feed", "discharge", "periodic", "fill", "kinematics",
                         "prefill"})
     if (c.declared(s))
       throw InputError({fmt::format(
@@ -138,7 +138,6 @@ void build_extruder(const Case& c, DemScene& scene) {
   // Pellets: fed through the hopper, or placed in the channel now.
   const double d = c.real("particles.diameter"), spread = c.real("particles.diameter_spread");
   const double rho = c.real("particles.density");
-  const auto count = static_cast<std::uint64_t>(c.integer("particles.count"));
   const auto seed = static_cast<std::uint64_t>(c.integer("run.seed"));
   if (hopper) {
     dem::HopperFeedParams f;
@@ -154,7 +153,7 @@ void build_extruder(const Case& c, DemScene& scene) {
                                                              : c.real("hopper.height"));
     const double layer = c.real("feed.layer_height") * d * (1 + spread);
     f.box = dem::BoxRegion{dem::Vec3(xh - hl, -hw, top - layer), dem::Vec3(xh + hl, hw, top)};
-    f.total = count;
+    f.total = static_cast<std::uint64_t>(c.integer("particles.count"));
     f.diameter = d;
     f.spread = spread;
     f.density = rho;
@@ -163,27 +162,15 @@ void build_extruder(const Case& c, DemScene& scene) {
     ex->feed.emplace(f, seed);
     ex->feed_interval = static_cast<std::uint64_t>(c.integer("feed.interval_steps"));
     ex->mean_pellet_mass = ex->feed->mean_mass();
-  } else {
-    dem::ChannelFillRequest req;
-    req.x0 = 0;
-    req.x1 = len;
-    req.inner_radius = Rr;
-    req.outer_radius = Rb;
-    req.count = count;
-    req.diameter = d;
-    req.spread = spread;
-    req.density = rho;
-    req.velocity = c.vec3("particles.velocity");
-    dem::Random rng(seed);
-    const auto placed = dem::fill_channel(sys, req, rng);
-    const double solid = static_cast<double>(count) * std::numbers::pi / 6 * d * d * d;
-    const double channel = std::numbers::pi * (Rb * Rb - Rr * Rr) * len;
-    if (placed.inserted < count)
-      throw InputError({fmt::format(
-          "{}: particles.count = {} does not fit the screw channel: only {} placed without "
-          "overlap (asked solid fraction {:.3f} of the channel's annulus; random placement jams "
-          "near 0.38 less the flights' share); lower the count or lengthen the screw",
-          c.where("particles.count"), count, placed.inserted, solid / channel)});
+  } else if (!c.declared("initial")) {  // an [initial] file: build_dem_scene adds it
+    dem::ChannelRegion ch;
+    ch.x0 = 0;
+    ch.x1 = len;
+    ch.inner_radius = Rr;
+    ch.outer_radius = Rb;
+    ch.periodic = ex->periodic;
+    ex->initial_fill = fill_screw_channel(c, sys, *ex, ch);
+    ex->has_initial_fill = true;
     ex->mean_pellet_mass = rho * std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
   }
 
@@ -287,6 +274,7 @@ void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
     f.set("depth_m", e.depth);
     s.set("first_escape", f);
   }
+  if (has_initial_fill) s.set("initial_fill", initial_fill);
   s.set("screw_speed_rpm", rpm_now);
   s.set("screw_turns", turned / (2 * std::numbers::pi));
   Summary tq;

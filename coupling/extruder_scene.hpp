@@ -54,6 +54,8 @@ struct ExtruderScene {
   dem::EscapeGuard guard{{}, 0.5};
   std::uint64_t guard_interval = 1000;
   double mean_pellet_mass = 0;  // [kg]
+  Summary initial_fill;          // how the channel was filled (channel_fill_scene.hpp)
+  bool has_initial_fill = false;
 
   // [back_pressure]: the zone the System applies as a force field (shared with it); null when the
   // case declares none. The two-way coupling calls set_pressure on it between DEM iterations.

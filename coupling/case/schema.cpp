@@ -11,6 +11,7 @@ namespace fz::coupling {
 
 SectionSpec run_section();
 SectionSpec particles_section();
+SectionSpec initial_section();
 SectionSpec insert_section();
 SectionSpec contact_section();
 SectionSpec neighbours_section();
@@ -21,6 +22,7 @@ SectionSpec hopper_section();
 SectionSpec feed_section();
 SectionSpec discharge_section();
 SectionSpec periodic_section();
+SectionSpec fill_section();
 SectionSpec kinematics_section();
 SectionSpec prefill_section();
 SectionSpec screw_section();
@@ -38,6 +40,7 @@ const std::vector<SectionSpec>& schema() {
   static const std::vector<SectionSpec> table = {
       run_section(),
       particles_section(),
+      initial_section(),
       insert_section(),
       contact_section(),
       neighbours_section(),
@@ -49,6 +52,7 @@ const std::vector<SectionSpec>& schema() {
       feed_section(),
       discharge_section(),
       periodic_section(),
+      fill_section(),
       kinematics_section(),
       prefill_section(),
       screw_section(),

@@ -15,6 +15,7 @@
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
 #include "coupling/checkpointing.hpp"
+#include "coupling/export_command.hpp"
 #include "coupling/output/output_dir.hpp"
 #include "coupling/plot_command.hpp"
 #include "coupling/transition_command.hpp"
@@ -185,6 +186,13 @@ void declare_bench(CLI::App& sub, CommandArgs&) {
 int run_bench(const CommandArgs& a) { return run_bench_command(a.rest); }
 #endif
 
+void declare_export(CLI::App& sub, CommandArgs&) {  // options parsed by export_command.cpp
+  sub.prefix_command();
+  sub.allow_extras();
+  sub.set_help_flag();
+}
+int run_export(const CommandArgs& a) { return run_export_command(a.rest); }
+
 // The options of a batch of runs (sweep, study): where they start from, threads, the folder.
 void add_batch_options(CLI::App& sub, CommandArgs& a, const std::string& threads_help,
                        const std::string& out_help, const std::string& figure) {
@@ -291,6 +299,8 @@ std::span<const Command> commands() {
     {"transition",
      "Detect the transition again on finished coupled runs, with other criteria (no DEM run)",
      declare_transition, run_transition},
+    {"export", "Write a run's pellets (a snapshot or the final state) as a LIGGGHTS data file or "
+     "a CSV", declare_export, run_export},
 #if FZ_HAVE_PLUG_COMMAND
     {"plug", "Run the plug model alone on a case", declare_plug, run_plug},
 #endif

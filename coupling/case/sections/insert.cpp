@@ -3,6 +3,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "coupling/case/sections/pellet_source.hpp"
 
 namespace fz::coupling {
 
@@ -45,7 +46,7 @@ SectionSpec insert_section() {
                Range::at_least(1),
                "Random placement attempts per particle before insertion fails."},
           },
-      .checks = {check_box},
+      .checks = {check_box, check_pellet_source},
   };
 }
 

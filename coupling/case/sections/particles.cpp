@@ -12,7 +12,10 @@ SectionSpec particles_section() {
       .keys =
           {
               {"particles.count", ValueType::Integer, "", std::nullopt, Range::at_least(1),
-               "Number of particles to insert."},
+               "Number of particles to insert (or to feed through a hopper); a screw channel "
+               "may instead be filled to fill.degree_of_fill or fill.packing_fraction, and any "
+               "scene may start from an [initial] file.",
+               std::nullopt, true},
               {"particles.diameter", ValueType::Real, "m", std::nullopt, Range::above(0),
                "Mean particle diameter."},
               {"particles.diameter_spread", ValueType::Real, "", 0.0, Range::closed_open(0, 0.5),

@@ -6,6 +6,7 @@
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "coupling/case/sections/pellet_source.hpp"
 
 namespace fz::coupling {
 
@@ -193,7 +194,7 @@ SectionSpec screw_section() {
                "A pellet has escaped when its centre is inside a wall by more than this fraction "
                "of its radius."},
           },
-      .checks = {check_screw},
+      .checks = {check_screw, check_pellet_source},
   };
 }
 
