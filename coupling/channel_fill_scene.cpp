@@ -1,6 +1,7 @@
 // Channel fill from the case (see channel_fill_scene.hpp).
 #include "coupling/channel_fill_scene.hpp"
 
+#include <fmt/core.h>
 #include <fmt/format.h>
 
 #include <chrono>
@@ -133,7 +134,14 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   s.set("degree_of_fill",
         static_cast<double>(placed.inserted) / static_cast<double>(dense.sites));
   settle(sys, ex, c.real("fill.settle_time"), s);
-  s.set("wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.set("wall_seconds", wall);
+  fmt::print("feedzone: channel filled on the lattice: {} pellets, packing fraction {:.4f} of the "
+             "channel, degree of fill {:.4f} of its dense packing {:.4f} ({} sites); settled {:.4g} "
+             "s; {:.1f} s\n",
+             placed.inserted, packing,
+             static_cast<double>(placed.inserted) / static_cast<double>(dense.sites),
+             dense.packing_fraction, dense.sites, c.real("fill.settle_time"), wall);
   s.set("about",
         "lattice fill: an FCC lattice of touching pellets clipped to the channel (the densest of "
         "27 offsets is the channel's dense packing), lowest sites first, settled with the screw "

@@ -177,8 +177,11 @@ int run_export_command(const std::vector<std::string>& args) {
   }
   for (auto& p : src.pellets) {
     auto it = density.find(p.id);
+    // The case's density when the mass says the same to rounding (945, not 945.00000000000011).
     if (it != density.end())
-      p.density = it->second;
+      p.density = case_density && std::abs(it->second - *case_density) <= 1e-12 * *case_density
+                      ? *case_density
+                      : it->second;
     else if (case_density)
       p.density = *case_density;
     else
