@@ -101,16 +101,22 @@ PelletTable read_liggghts(const fs::path& file) {
   PelletBox box;
   int box_axes = 0;
   std::vector<std::string> w;
-  // Header: up to the first section keyword.
   bool have_section = false;
-  while (std::getline(in, line)) {
-    ++n;
-    w = words(line);
-    if (w.empty()) continue;
-    if (is_section(w)) {
-      have_section = true;
-      break;
+  // The next non-blank line's words into w (false at the end of the file); have_section tells
+  // whether it is a section keyword.
+  auto next = [&]() {
+    while (std::getline(in, line)) {
+      ++n;
+      w = words(line);
+      if (w.empty()) continue;
+      have_section = is_section(w);
+      return true;
     }
+    have_section = false;
+    return false;
+  };
+  // Header: up to the first section keyword.
+  while (next() && !have_section) {
     if (w.size() == 2 && w[1] == "atoms") {
       atoms = whole(w[0], file, n, "atoms");
       atoms_line = n;
@@ -129,21 +135,13 @@ PelletTable read_liggghts(const fs::path& file) {
   while (have_section) {
     const std::string name = w[0];
     const std::size_t header_line = n;
-    have_section = false;
     std::size_t rows = 0;
     const bool atoms_section = name == "Atoms", velocities = name == "Velocities";
     if (!atoms_section && !velocities && name != "Masses")
       bad(file, n, fmt::format("section '{}' is not read (atom_style granular files have Atoms and "
                                "Velocities)", name));
     if (atoms_section) had_atoms = true;
-    while (std::getline(in, line)) {
-      ++n;
-      w = words(line);
-      if (w.empty()) continue;
-      if (is_section(w)) {
-        have_section = true;
-        break;
-      }
+    while (next() && !have_section) {
       ++rows;
       if (atoms_section) {
         if (w.size() != 7 && w.size() != 10)
