@@ -573,7 +573,15 @@ def main():
       "times above are on one core of the shared 2-core machine with a second run beside it. The "
       "full-length runs are `scripts/seed_table3.sh PREFILL.h5` (resumable).")
     P("")
-    with open(os.path.join(a.out, "validation.md"), "w") as f:
+    # Sections measured by other scripts (bench/periodic_screw_vs_liggghts.sh) are kept as they are.
+    kept = "## feedzone against LIGGGHTS in a periodic screw"
+    target = os.path.join(a.out, "validation.md")
+    if os.path.exists(target):
+        with open(target) as f:
+            old = f.read()
+        if kept in old:
+            lines.append(old[old.index(kept):].rstrip("\n"))
+    with open(target, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("wrote", os.path.join(a.out, "validation.md"))
 

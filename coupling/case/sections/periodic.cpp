@@ -10,8 +10,8 @@ SectionSpec periodic_section() {
       .name = "periodic",
       .optional = true,
       .doc = "Periodic section along the screw axis over [0, length) (needs [screw]; not with "
-             "[hopper] or [discharge]). particles.count pellets are placed in the channel at "
-             "the start.",
+             "[hopper] or [discharge]). The channel is filled at the start as [fill] says (at "
+             "random, or on a lattice to a degree of fill), or from an [initial] file.",
       .keys =
           {
               {"periodic.length", ValueType::Real, "m", std::nullopt, Range::open_closed(0, 100),
