@@ -88,7 +88,8 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
           "= \"lattice\" (dense packings)",
           c.where("particles.count"), count, placed.inserted, solid / annulus)});
     s.set("pellets", placed.inserted);
-    s.set("wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    s.set("wall_seconds",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return s;
   }
 
@@ -98,7 +99,8 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   std::string key;
   if (c.has("fill.degree_of_fill")) {
     key = "fill.degree_of_fill";
-    count = static_cast<std::uint64_t>(std::llround(c.real(key) * static_cast<double>(dense.sites)));
+    count =
+        static_cast<std::uint64_t>(std::llround(c.real(key) * static_cast<double>(dense.sites)));
   } else if (c.has("fill.packing_fraction")) {
     key = "fill.packing_fraction";
     count = static_cast<std::uint64_t>(std::llround(c.real(key) * dense.channel_volume / v_mean));
@@ -110,11 +112,13 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
     throw InputError({fmt::format(
         "{}: {} asks {} pellets, but the channel's dense packing holds {} (packing fraction "
         "{:.4f} of the channel's {:.6g} m^3 for pellets of {} m); ask at most that",
-        c.where(key), key, count, dense.sites, dense.packing_fraction, dense.channel_volume, dmax)});
+        c.where(key), key, count, dense.sites, dense.packing_fraction, dense.channel_volume,
+        dmax)});
   if (count == 0)
-    throw InputError({fmt::format("{}: {} gives no pellets in this channel (dense packing: {} "
-                                  "sites)",
-                                  c.where(key), key, dense.sites)});
+    throw InputError(
+        {fmt::format("{}: {} gives no pellets in this channel (dense packing: {} "
+                     "sites)",
+                     c.where(key), key, dense.sites)});
   dem::LatticeFillRequest req;
   req.channel = ch;
   req.count = count;
@@ -131,17 +135,17 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   s.set("dense_packing_fraction", dense.packing_fraction);
   const double packing = solid_volume(sys) / dense.channel_volume;
   s.set("packing_fraction", packing);
-  s.set("degree_of_fill",
-        static_cast<double>(placed.inserted) / static_cast<double>(dense.sites));
+  s.set("degree_of_fill", static_cast<double>(placed.inserted) / static_cast<double>(dense.sites));
   settle(sys, ex, c.real("fill.settle_time"), s);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.set("wall_seconds", wall);
-  fmt::print("feedzone: channel filled on the lattice: {} pellets, packing fraction {:.4f} of the "
-             "channel, degree of fill {:.4f} of its dense packing {:.4f} ({} sites); settled {:.4g} "
-             "s; {:.1f} s\n",
-             placed.inserted, packing,
-             static_cast<double>(placed.inserted) / static_cast<double>(dense.sites),
-             dense.packing_fraction, dense.sites, c.real("fill.settle_time"), wall);
+  fmt::print(
+      "feedzone: channel filled on the lattice: {} pellets, packing fraction {:.4f} of the "
+      "channel, degree of fill {:.4f} of its dense packing {:.4f} ({} sites); settled {:.4g} "
+      "s; {:.1f} s\n",
+      placed.inserted, packing,
+      static_cast<double>(placed.inserted) / static_cast<double>(dense.sites),
+      dense.packing_fraction, dense.sites, c.real("fill.settle_time"), wall);
   s.set("about",
         "lattice fill: an FCC lattice of touching pellets clipped to the channel (the densest of "
         "27 offsets is the channel's dense packing), lowest sites first, settled with the screw "

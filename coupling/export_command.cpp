@@ -35,9 +35,8 @@ std::vector<T> read_dataset(hid_t f, const char* path, const fs::path& file, std
   h5::Space s(H5Dget_space(d.get()));
   const auto n = H5Sget_simple_extent_npoints(s.get());
   std::vector<T> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
-  if (v.size() != values ||
-      (values > 0 && H5Dread(d.get(), h5::native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                             v.data()) < 0))
+  if (v.size() != values || (values > 0 && H5Dread(d.get(), h5::native_type<T>(), H5S_ALL, H5S_ALL,
+                                                   H5P_DEFAULT, v.data()) < 0))
     refuse(fmt::format("{}: dataset {} has {} values, {} expected", file.string(), path, v.size(),
                        values));
   return v;
@@ -82,8 +81,9 @@ double sphere_density(double mass, double radius) {
 }  // namespace
 
 int run_export_command(const std::vector<std::string>& args) {
-  CLI::App app{"feedzone export: a run's pellets as a LIGGGHTS data file (atom_style granular) "
-               "or a CSV (id, x, y, z, vx, vy, vz, wx, wy, wz, d, rho)"};
+  CLI::App app{
+      "feedzone export: a run's pellets as a LIGGGHTS data file (atom_style granular) "
+      "or a CSV (id, x, y, z, vx, vy, vz, wx, wy, wz, d, rho)"};
   app.name("feedzone export");
   std::string dir, format_text, out;
   std::optional<double> time;
@@ -107,9 +107,9 @@ int run_export_command(const std::vector<std::string>& args) {
   const PelletFormat format = *parse_pellet_format(format_text);
   const fs::path run(dir);
   if (!fs::is_directory(run)) refuse(fmt::format("{}: not a run folder", dir));
-  const fs::path target =
-      out.empty() ? run / (format == PelletFormat::Csv ? "pellets.csv" : "pellets.data")
-                  : fs::path(out);
+  const fs::path target = out.empty()
+                              ? run / (format == PelletFormat::Csv ? "pellets.csv" : "pellets.data")
+                              : fs::path(out);
   if (fs::exists(target) && !force)
     refuse(fmt::format("{}: exists; pass --force to replace it", target.string()));
 
@@ -185,9 +185,10 @@ int run_export_command(const std::vector<std::string>& args) {
     else if (case_density)
       p.density = *case_density;
     else
-      refuse(fmt::format("{}: pellet {} of {} has no density (no checkpoint.h5 with its mass "
-                         "and no case)",
-                         dir, p.id, src.what));
+      refuse(
+          fmt::format("{}: pellet {} of {} has no density (no checkpoint.h5 with its mass "
+                      "and no case)",
+                      dir, p.id, src.what));
   }
   // LIGGGHTS atom-IDs start at 1; feedzone's ids start at 0.
   if (format == PelletFormat::Liggghts)

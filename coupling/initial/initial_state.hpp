@@ -17,8 +17,8 @@ namespace fz::coupling {
 struct InitialState {
   std::filesystem::path file;  // as resolved against the case file's folder
   std::size_t pellets = 0;
-  double mass = 0;             // [kg]
-  double mean_mass = 0;        // [kg]
+  double mass = 0;              // [kg]
+  double mean_mass = 0;         // [kg]
   double max_wall_overlap = 0;  // largest overlap with a wall, fraction of the pellet's radius
 };
 

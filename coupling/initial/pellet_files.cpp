@@ -81,9 +81,9 @@ std::ifstream open(const fs::path& file) {
 // ---- LIGGGHTS / LAMMPS data file, atom_style granular ----
 
 bool is_section(const std::vector<std::string>& w) {
-  static const char* known[] = {"Atoms", "Velocities", "Masses", "Bonds", "Angles",
-                                "Dihedrals", "Impropers", "Ellipsoids", "Lines", "Triangles",
-                                "Bodies", "Pair", "PairIJ", "Bond", "Angle"};
+  static const char* known[] = {"Atoms",     "Velocities", "Masses",     "Bonds", "Angles",
+                                "Dihedrals", "Impropers",  "Ellipsoids", "Lines", "Triangles",
+                                "Bodies",    "Pair",       "PairIJ",     "Bond",  "Angle"};
   if (w.empty()) return false;
   return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return w[0] == k; });
 }
@@ -138,17 +138,20 @@ PelletTable read_liggghts(const fs::path& file) {
     std::size_t rows = 0;
     const bool atoms_section = name == "Atoms", velocities = name == "Velocities";
     if (!atoms_section && !velocities && name != "Masses")
-      bad(file, n, fmt::format("section '{}' is not read (atom_style granular files have Atoms and "
-                               "Velocities)", name));
+      bad(file, n,
+          fmt::format("section '{}' is not read (atom_style granular files have Atoms and "
+                      "Velocities)",
+                      name));
     if (atoms_section) had_atoms = true;
     while (next() && !have_section) {
       ++rows;
       if (atoms_section) {
         if (w.size() != 7 && w.size() != 10)
-          bad(file, n, fmt::format("Atoms line has {} columns; atom_style granular has 7 "
-                                   "(atom-ID atom-type diameter density x y z) or 10 (and the "
-                                   "image flags ix iy iz)",
-                                   w.size()));
+          bad(file, n,
+              fmt::format("Atoms line has {} columns; atom_style granular has 7 "
+                          "(atom-ID atom-type diameter density x y z) or 10 (and the "
+                          "image flags ix iy iz)",
+                          w.size()));
         PelletRecord p;
         p.line = n;
         p.id = whole(w[0], file, n, "atom-ID");
@@ -165,20 +168,23 @@ PelletTable read_liggghts(const fs::path& file) {
         }
         check_size(p, file);
         if (!index.emplace(p.id, t.pellets.size()).second)
-          bad(file, n, fmt::format("atom-ID {} appears twice (first on line {})", p.id,
-                                   t.pellets[index[p.id]].line));
+          bad(file, n,
+              fmt::format("atom-ID {} appears twice (first on line {})", p.id,
+                          t.pellets[index[p.id]].line));
         t.pellets.push_back(p);
       } else if (velocities) {
         if (w.size() != 7)
-          bad(file, n, fmt::format("Velocities line has {} columns; atom_style granular has 7 "
-                                   "(atom-ID vx vy vz wx wy wz)",
-                                   w.size()));
+          bad(file, n,
+              fmt::format("Velocities line has {} columns; atom_style granular has 7 "
+                          "(atom-ID vx vy vz wx wy wz)",
+                          w.size()));
         const std::uint64_t id = whole(w[0], file, n, "atom-ID");
         auto it = index.find(id);
         if (it == index.end())
-          bad(file, n, fmt::format("Velocities for atom-ID {}, which the Atoms section (before "
-                                   "it) does not have",
-                                   id));
+          bad(file, n,
+              fmt::format("Velocities for atom-ID {}, which the Atoms section (before "
+                          "it) does not have",
+                          id));
         auto& p = t.pellets[it->second];
         p.v = dem::Vec3(number(w[1], file, n, "vx"), number(w[2], file, n, "vy"),
                         number(w[3], file, n, "vz"));
@@ -210,9 +216,9 @@ std::vector<std::string> split_csv(const std::string& line) {
 std::string canonical(std::string h) {
   std::transform(h.begin(), h.end(), h.begin(), [](unsigned char c) { return std::tolower(c); });
   static const std::map<std::string, std::string> alias = {
-      {"ωx", "wx"},         {"ωy", "wy"},         {"ωz", "wz"},         {"omegax", "wx"},
-      {"omegay", "wy"},     {"omegaz", "wz"},     {"omega_x", "wx"},    {"omega_y", "wy"},
-      {"omega_z", "wz"},    {"diameter", "d"},    {"density", "rho"},   {"ρ", "rho"}};
+      {"ωx", "wx"},      {"ωy", "wy"},      {"ωz", "wz"},       {"omegax", "wx"},
+      {"omegay", "wy"},  {"omegaz", "wz"},  {"omega_x", "wx"},  {"omega_y", "wy"},
+      {"omega_z", "wz"}, {"diameter", "d"}, {"density", "rho"}, {"ρ", "rho"}};
   // A unit in brackets or parentheses is allowed: "x [m]", "rho (kg/m^3)".
   const auto u = h.find_first_of("[(");
   if (u != std::string::npos) h = trim(h.substr(0, u));
@@ -253,14 +259,16 @@ PelletTable read_csv(const fs::path& file) {
       for (int j = 0; j < 12; ++j)
         if (col[j] < 0) missing.emplace_back(kCsvColumns[j]);
       if (!missing.empty())
-        bad(file, n, fmt::format("the header lacks the column(s) {}; a pellet CSV has id, x, y, z, "
-                                 "vx, vy, vz, wx, wy, wz, d, rho (SI units)",
-                                 fmt::format("{}", fmt::join(missing, ", "))));
+        bad(file, n,
+            fmt::format("the header lacks the column(s) {}; a pellet CSV has id, x, y, z, "
+                        "vx, vy, vz, wx, wy, wz, d, rho (SI units)",
+                        fmt::format("{}", fmt::join(missing, ", "))));
       continue;
     }
     if (cells.size() != ncols)
-      bad(file, n, fmt::format("{} values, the header (columns id, x, ..., rho) has {}",
-                               cells.size(), ncols));
+      bad(file, n,
+          fmt::format("{} values, the header (columns id, x, ..., rho) has {}", cells.size(),
+                      ncols));
     PelletRecord p;
     p.line = n;
     auto val = [&](int j) { return number(cells[col[j]], file, n, kCsvColumns[j]); };
@@ -272,8 +280,8 @@ PelletTable read_csv(const fs::path& file) {
     p.density = val(11);
     check_size(p, file);
     if (!index.emplace(p.id, t.pellets.size()).second)
-      bad(file, n, fmt::format("id {} appears twice (first on line {})", p.id,
-                               t.pellets[index[p.id]].line));
+      bad(file, n,
+          fmt::format("id {} appears twice (first on line {})", p.id, t.pellets[index[p.id]].line));
     t.pellets.push_back(p);
   }
   if (!header) bad(file, std::max<std::size_t>(n, 1), "empty: no header line");

@@ -1,12 +1,12 @@
 // Channel volume by quadrature and the clipped FCC lattice (see channel_packing.hpp).
 #include "dem/sources/channel_packing.hpp"
 
-#include "dem/engine/free_space_grid.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+
+#include "dem/engine/free_space_grid.hpp"
 
 namespace fz::dem {
 
@@ -21,8 +21,7 @@ bool clear_of_walls(const System& sys, const Vec3& c, Real radius) {
 }  // namespace
 
 Real channel_volume(const System& sys, const ChannelRegion& ch, int n_x, int n_r, int n_theta) {
-  if (!(ch.x1 > ch.x0) || !(ch.outer_radius > ch.inner_radius) || n_x < 1 || n_r < 1 ||
-      n_theta < 1)
+  if (!(ch.x1 > ch.x0) || !(ch.outer_radius > ch.inner_radius) || n_x < 1 || n_r < 1 || n_theta < 1)
     throw std::invalid_argument("channel_volume: empty channel or resolution");
   const Real ri2 = ch.inner_radius * ch.inner_radius, ro2 = ch.outer_radius * ch.outer_radius;
   const Real annulus = std::numbers::pi * (ro2 - ri2) * (ch.x1 - ch.x0);

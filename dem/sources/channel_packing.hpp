@@ -7,9 +7,9 @@
 // equal spheres, pi/sqrt(18) = 0.7405 in bulk, Hales 2005) with its cube axes along x, y, z,
 // clipped to the sites whose sphere lies clear of every wall, best over a grid of lattice
 // offsets. The walls cost the lattice its outermost layers, so a shallow channel's dense packing
-// lies well below 0.74 (the seed's screw: about 0.49 for 3 mm pellets); a settled random bed reaches
-// a similar share of it. Shared by the channel's lattice fill (lattice_fill.hpp) and whoever needs
-// the channel's fill level (a plug criterion, a degree of fill).
+// lies well below 0.74 (the seed's screw: about 0.49 for 3 mm pellets). Shared by the channel's
+// lattice fill (lattice_fill.hpp) and whoever needs the channel's fill level against its densest
+// (a plug criterion, a degree of fill).
 #pragma once
 #include <cstddef>
 #include <vector>
@@ -19,10 +19,10 @@
 namespace fz::dem {
 
 struct ChannelRegion {
-  Real x0 = 0, x1 = 0;      // axial range [m]; periodic: the period [x0, x1)
-  Real inner_radius = 0;    // screw root radius [m]
-  Real outer_radius = 0;    // barrel radius [m]
-  bool periodic = false;    // the lattice repeats over [x0, x1) (a whole number of cells)
+  Real x0 = 0, x1 = 0;    // axial range [m]; periodic: the period [x0, x1)
+  Real inner_radius = 0;  // screw root radius [m]
+  Real outer_radius = 0;  // barrel radius [m]
+  bool periodic = false;  // the lattice repeats over [x0, x1) (a whole number of cells)
 };
 
 // The channel's volume [m^3]: the annulus over [x0, x1) less the points inside any wall of sys
@@ -45,15 +45,15 @@ std::vector<Vec3> channel_lattice_sites(const System& sys, const ChannelRegion& 
 inline Real touching_spacing(Real diameter) { return diameter * (1 + 1e-9); }
 
 struct DensePacking {
-  std::size_t sites = 0;        // lattice sites in the channel (the densest offset)
-  Real channel_volume = 0;      // [m^3]
-  Real packing_fraction = 0;    // sites x pi d^3 / 6 / channel_volume
-  Vec3 offset = Vec3::Zero();   // the densest offset (units of the cube edge)
+  std::size_t sites = 0;       // lattice sites in the channel (the densest offset)
+  Real channel_volume = 0;     // [m^3]
+  Real packing_fraction = 0;   // sites x pi d^3 / 6 / channel_volume
+  Vec3 offset = Vec3::Zero();  // the densest offset (units of the cube edge)
 };
 
 // The channel's dense packing for spheres of `diameter`: the most sites of
-// channel_lattice_sites(spacing = touching_spacing(diameter), radius = diameter / 2) over offsets_per_axis^3
-// offsets evenly spaced within a cube (the first of the most, in x-major order).
+// channel_lattice_sites(spacing = touching_spacing(diameter), radius = diameter / 2) over
+// offsets_per_axis^3 offsets evenly spaced within a cube (the first of the most, in x-major order).
 DensePacking dense_channel_packing(const System& sys, const ChannelRegion& ch, Real diameter,
                                    int offsets_per_axis = 3);
 

@@ -12,8 +12,8 @@ LatticeFillResult fill_channel_lattice(System& sys, const LatticeFillRequest& re
   LatticeFillResult res;
   const Real dmax = req.diameter * (1 + req.spread);
   res.dense = req.dense ? *req.dense : dense_channel_packing(sys, req.channel, dmax);
-  auto sites = channel_lattice_sites(sys, req.channel, touching_spacing(dmax), 0.5 * dmax,
-                                     res.dense.offset);
+  auto sites =
+      channel_lattice_sites(sys, req.channel, touching_spacing(dmax), 0.5 * dmax, res.dense.offset);
   // Fisher-Yates from the seed, then a stable sort by layer: a layer's order stays random.
   for (std::size_t k = sites.size(); k > 1; --k) {
     const auto j = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));

@@ -81,8 +81,9 @@ TEST(ChannelPacking, LatticeSitesAreADiameterApartAndClearOfTheWalls) {
   // No offset of the 27 beats the reported one.
   for (int k = 0; k < 27; ++k) {
     const Vec3 off((k / 9) / 3.0, (k / 3 % 3) / 3.0, (k % 3) / 3.0);
-    EXPECT_LE(dem::channel_lattice_sites(sys, channel(P), dem::touching_spacing(kD), kR, off).size(),
-              dense.sites);
+    EXPECT_LE(
+        dem::channel_lattice_sites(sys, channel(P), dem::touching_spacing(kD), kR, off).size(),
+        dense.sites);
   }
 }
 

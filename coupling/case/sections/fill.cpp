@@ -1,5 +1,5 @@
 // [fill]: how a screw channel without a hopper (a periodic section, a closed screw) is filled at
-// the start: at random without overlap (particles.count, up to about 0.3 of the channel), or on a
+// the start: at random without overlap (particles.count, up to about 0.24 of the channel), or on a
 // lattice clipped to the channel, to a degree of fill of its dense packing, a packing fraction or
 // a count, then settled under gravity with the screw at rest (dem/sources/channel_packing.hpp).
 #include <fmt/format.h>
@@ -25,15 +25,17 @@ void check_pellet_source(const Case& c, std::vector<std::string>& errors) {
         "[discharge]); this case {}",
         c.where("fill"), screw ? "has a [hopper]" : "has no [screw]"));
   if (c.declared("fill") && initial)
-    errors.push_back(fmt::format("{}: [fill] and [initial] (at {}) both place the initial "
-                                 "pellets: keep one",
-                                 c.where("fill"), c.where("initial")));
+    errors.push_back(
+        fmt::format("{}: [fill] and [initial] (at {}) both place the initial "
+                    "pellets: keep one",
+                    c.where("fill"), c.where("initial")));
   const bool needs_count = hopper || (!screw && c.declared("insert"));
   if (needs_count) {
     if (!count)
-      errors.push_back(fmt::format("{}: missing particles.count: the number of pellets to {}",
-                                   c.declared("particles") ? c.where("particles") : c.file().string(),
-                                   hopper ? "feed through the hopper" : "insert"));
+      errors.push_back(
+          fmt::format("{}: missing particles.count: the number of pellets to {}",
+                      c.declared("particles") ? c.where("particles") : c.file().string(),
+                      hopper ? "feed through the hopper" : "insert"));
     return;
   }
   if (!screw && !initial) return;  // no DEM scene to fill ([insert] missing is reported at run)
@@ -55,13 +57,15 @@ SectionSpec fill_section() {
   return {
       .name = "fill",
       .optional = true,
-      .doc = "The initial fill of a screw channel without a hopper (a [periodic] section or a "
-             "closed screw). method = \"random\" places particles.count pellets at random without "
-             "overlap (jams near 0.3 of the channel); \"lattice\" places them on a face-centred "
-             "cubic lattice of touching pellets clipped to the channel, lowest sites first, then "
-             "settles them under gravity with the screw at rest before t = 0. The lattice's "
-             "target is fill.degree_of_fill, fill.packing_fraction or particles.count (one of "
-             "them). The summary reports the packing reached and the time the fill took.",
+      .doc =
+          "The initial fill of a screw channel without a hopper (a [periodic] section or a "
+          "closed screw). method = \"random\" places particles.count pellets at random without "
+          "overlap (it stops near 0.24 of the seed's channel); \"lattice\" places them on a "
+          "face-centred cubic lattice of touching pellets clipped to the channel, lowest sites "
+          "first, then "
+          "settles them under gravity with the screw at rest before t = 0. The lattice's "
+          "target is fill.degree_of_fill, fill.packing_fraction or particles.count (one of "
+          "them). The summary reports the packing reached and the time the fill took.",
       .keys =
           {
               {"fill.method", ValueType::String, "-", std::string("random"),

@@ -11,11 +11,12 @@ SectionSpec initial_section() {
   return {
       .name = "initial",
       .optional = true,
-      .doc = "The initial pellets from a file: a LIGGGHTS data file (atom_style granular, as "
-             "read_data takes it) or a CSV with the columns id, x, y, z, vx, vy, vz, wx, wy, wz, "
-             "d, rho (SI). They replace [insert] and the channel fill (particles.count is then "
-             "not given, except as a hopper's feed); a pellet inside a wall or overlapping "
-             "another by more than initial.overlap_tolerance is refused, naming its line.",
+      .doc =
+          "The initial pellets from a file: a LIGGGHTS data file (atom_style granular, as "
+          "read_data takes it) or a CSV with the columns id, x, y, z, vx, vy, vz, wx, wy, wz, "
+          "d, rho (SI). They replace [insert] and the channel fill (particles.count is then "
+          "not given, except as a hopper's feed); a pellet inside a wall or overlapping "
+          "another by more than initial.overlap_tolerance is refused, naming its line.",
       .keys =
           {
               {"initial.file", ValueType::String, "-", std::nullopt, Range::any(),

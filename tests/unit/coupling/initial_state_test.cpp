@@ -3,6 +3,8 @@
 // the same seed; pellet files written and read back give the same doubles; the shared LIGGGHTS
 // deck's 11,112 pellets load with their count and mass and clear of feedzone's walls; bad files
 // are refused naming their line.
+#include "coupling/initial/initial_state.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -15,7 +17,6 @@
 #include "coupling/case/case.hpp"
 #include "coupling/dem_scene.hpp"
 #include "coupling/extruder_scene.hpp"
-#include "coupling/initial/initial_state.hpp"
 #include "coupling/initial/pellet_files.hpp"
 #include "coupling/output/checkpoint.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
@@ -33,30 +34,33 @@ constexpr double kPi = std::numbers::pi;
 // [particles]; `extra` goes after the [periodic] section (a [fill] or [initial] section, from
 // line 27).
 std::string periodic_case(int leads, const std::string& pellets, const std::string& extra) {
-  return "[run]\n"                                                   // 1
-         "duration = 0.001\n"                                        // 2
-         "dt = 1e-5\n"                                               // 3
-         "[contact]\n"                                               // 4
-         "stiffness = 375\n"                                         // 5
-         "restitution = 0.5\n"                                       // 6
-         "[particles]\n"                                             // 7
-         "diameter = 0.003\n"                                        // 8
-         "density = 945\n"                                           // 9
-         + pellets +                                                 // 10 (one line)
-         "[kinematics]\n"                                            // 11
-         "rpm = 100\n"                                               // 12
-         "[output]\n"                                                // 13
-         "summary_only = true\nflow_section_LD = 0.5\n"                // 14-15
-         "across_LD = " + std::to_string(0.5 * leads) + "\n"         // 16: mid-section
-         "[barrel]\n"                                                // 17
-         "diameter = 0.0508\n"                                       // 18
-         "[screw]\n"                                                 // 19
+  return "[run]\n"                                       // 1
+         "duration = 0.001\n"                            // 2
+         "dt = 1e-5\n"                                   // 3
+         "[contact]\n"                                   // 4
+         "stiffness = 375\n"                             // 5
+         "restitution = 0.5\n"                           // 6
+         "[particles]\n"                                 // 7
+         "diameter = 0.003\n"                            // 8
+         "density = 945\n"                               // 9
+         + pellets +                                     // 10 (one line)
+         "[kinematics]\n"                                // 11
+         "rpm = 100\n"                                   // 12
+         "[output]\n"                                    // 13
+         "summary_only = true\nflow_section_LD = 0.5\n"  // 14-15
+         "across_LD = " +
+         std::to_string(0.5 * leads) +
+         "\n"                                                                    // 16: mid-section
+         "[barrel]\n"                                                            // 17
+         "diameter = 0.0508\n"                                                   // 18
+         "[screw]\n"                                                             // 19
          "channel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"  // 20-22
-         "flight_thickness_kind = \"axial\"\n"                       // 23
-         "start_angle = -0.3141592653589793\n"                      // 24: as gen_screw.py's
-         "[periodic]\n"                                              // 25
-         "length = " + std::to_string(0.0508 * leads) + "\n"         // 26
-         + extra;                                                    // 27...
+         "flight_thickness_kind = \"axial\"\n"                                   // 23
+         "start_angle = -0.3141592653589793\n"  // 24: as gen_screw.py's
+         "[periodic]\n"                         // 25
+         "length = " +
+         std::to_string(0.0508 * leads) + "\n"  // 26
+         + extra;                               // 27...
 }
 
 std::string lattice_fill(const std::string& target, double settle = 0.002) {
@@ -108,8 +112,9 @@ TEST(ChannelFill, DegreeOfFillIsReachedWithoutOverlapAndRepeatsWithTheSeed) {
   const auto n = a.system.particles().size();
   // The seed's channel holds about 2,000 touching 3 mm pellets per lead (12 % below the bulk
   // FCC's sqrt(2)/d^3 over the annulus shrunk by a radius at root and barrel, less the flight).
-  const double annulus_inner = kPi * ((0.0254 - 1.5e-3) * (0.0254 - 1.5e-3) -
-                                      (0.01524 + 1.5e-3) * (0.01524 + 1.5e-3)) * 0.0508;
+  const double annulus_inner =
+      kPi * ((0.0254 - 1.5e-3) * (0.0254 - 1.5e-3) - (0.01524 + 1.5e-3) * (0.01524 + 1.5e-3)) *
+      0.0508;
   const double bulk = annulus_inner * (1 - (0.00508 + 3e-3) / 0.0508) * std::sqrt(2.0) / 2.7e-8;
   EXPECT_GT(static_cast<double>(dense), 0.7 * bulk);
   EXPECT_LT(static_cast<double>(dense), 1.0 * bulk);
@@ -152,7 +157,8 @@ TEST(ChannelFill, PackingFractionIsReachedToOnePellet) {
 
 TEST(ChannelFill, MoreThanTheDensePackingIsRefusedNamingTheKey) {
   TempDir tmp;
-  const auto file = tmp.write("x.toml", periodic_case(1, "\n", lattice_fill("packing_fraction = 0.7")));
+  const auto file =
+      tmp.write("x.toml", periodic_case(1, "\n", lattice_fill("packing_fraction = 0.7")));
   const Case c = Case::load(file);
   try {
     build_dem_scene(c);
@@ -246,41 +252,46 @@ void expect_bad(const std::string& body, const std::string& format, int line,
                 const std::string& fragment) {
   TempDir tmp;
   const fs::path data = tmp.write(format == "csv" ? "p.csv" : "p.data", body);
-  const auto file = tmp.write("c.toml", periodic_case(1, "\n",
-                                                      "[initial]\nfile = \"" +
-                                                          data.filename().string() +
-                                                          "\"\nformat = \"" + format + "\"\n"));
+  const auto file =
+      tmp.write("c.toml", periodic_case(1, "\n",
+                                        "[initial]\nfile = \"" + data.filename().string() +
+                                            "\"\nformat = \"" + format + "\"\n"));
   try {
     build_dem_scene(Case::load(file));
     ADD_FAILURE() << "accepted:\n" << body;
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(data.string() + ":" + std::to_string(line) + ":"), std::string::npos)
-        << "expected line " << line << " in\n" << m;
+        << "expected line " << line << " in\n"
+        << m;
     EXPECT_NE(m.find(fragment), std::string::npos) << "expected '" << fragment << "' in\n" << m;
   }
 }
 
 // Two pellets mid-channel (r = 20.3 mm, half-way between the flights at x = 27.9 mm).
 std::string data_file(const std::string& second_atom, int atoms = 2) {
-  return "title\n\n" + std::to_string(atoms) + " atoms\n1 atom types\n\n"  // 1-5
+  return "title\n\n" + std::to_string(atoms) +
+         " atoms\n1 atom types\n\n"                                      // 1-5
          "0 0.0508 xlo xhi\n-0.03 0.03 ylo yhi\n-0.03 0.03 zlo zhi\n\n"  // 6-9
-         "Atoms # granular\n\n"                                           // 10-11
-         "1 1 0.003 945 0.0279 0 -0.0203\n"                               // 12
-         + second_atom + "\n";                                            // 13
+         "Atoms # granular\n\n"                                          // 10-11
+         "1 1 0.003 945 0.0279 0 -0.0203\n"                              // 12
+         + second_atom + "\n";                                           // 13
 }
 
 TEST(PelletFiles, BadLiggghtsFilesAreRefusedNamingTheLine) {
   const std::string ok = "2 1 0.003 945 0.0279 0 0.0203";
   expect_bad(data_file("2 1 0.003 945 0.0279 0"), "liggghts", 13, "6 columns");
   expect_bad(data_file("2 1 0.003 945 nan 0 0.0203"), "liggghts", 13, "x = nan is not a finite");
-  expect_bad(data_file(ok, 3), "liggghts", 10, "Atoms section has 2 lines, the header (line 3) says 3");
+  expect_bad(data_file(ok, 3), "liggghts", 10,
+             "Atoms section has 2 lines, the header (line 3) says 3");
   expect_bad(data_file("1 1 0.003 945 0.0279 0 0.0203"), "liggghts", 13, "appears twice");
   expect_bad(data_file("2 1 0.003 945 0.0279 0 -0.0150"), "liggghts", 13, "inside the wall 'root'");
   expect_bad(data_file("2 1 0.003 945 0.0279 0.0001 -0.0200"), "liggghts", 13,
              "overlaps a pellet on an earlier line");
-  expect_bad(data_file("2 1 0.003 945 0.0279 0 0.0245"), "liggghts", 13, "overlaps the wall 'barrel'");
-  expect_bad(data_file("2 1 -0.003 945 0.0279 0 0.0203"), "liggghts", 13, "diameter -0.003 is not positive");
+  expect_bad(data_file("2 1 0.003 945 0.0279 0 0.0245"), "liggghts", 13,
+             "overlaps the wall 'barrel'");
+  expect_bad(data_file("2 1 -0.003 945 0.0279 0 0.0203"), "liggghts", 13,
+             "diameter -0.003 is not positive");
   expect_bad(data_file(ok + "\n\nVelocities\n\n1 0 0 0 0 0 0"), "liggghts", 15,
              "Velocities section has 1 lines");
 }
@@ -296,7 +307,6 @@ TEST(PelletFiles, BadCsvFilesAreRefusedNamingTheLine) {
   expect_bad(head + "# comment\n" + one + "1,0.0279,0,0.0240,0,0,0,0,0,0,0.003,945\n", "csv", 4,
              "overlaps the wall 'barrel'");
 }
-
 
 // ---- through the binary: feedzone run from a file, feedzone export ----
 
@@ -330,8 +340,10 @@ TEST(PelletFiles, ExportOfARunReadsBackAsItsFinalStateAndIsNotOverwritten) {
   const CheckpointData cp = read_checkpoint(tmp.path() / "run" / "checkpoint.h5");
   for (auto f : {PelletFormat::Csv, PelletFormat::Liggghts}) {
     const std::string name = std::string("out.") + format_name(f);
-    ASSERT_EQ(cli::feedzone(tmp, std::string("export run --format ") + format_name(f) +
-                                     " --out " + name).code, 0);
+    ASSERT_EQ(
+        cli::feedzone(tmp, std::string("export run --format ") + format_name(f) + " --out " + name)
+            .code,
+        0);
     const PelletTable t = read_pellet_file(tmp.path() / name, f);
     ASSERT_EQ(t.pellets.size(), cp.state.id.size());
     for (std::size_t k = 0; k < t.pellets.size(); ++k) {
@@ -343,8 +355,8 @@ TEST(PelletFiles, ExportOfARunReadsBackAsItsFinalStateAndIsNotOverwritten) {
       ASSERT_EQ(t.pellets[k].w, cp.state.w[i]);
       ASSERT_EQ(t.pellets[k].density, 945.0);
     }
-    const auto again = cli::feedzone(tmp, std::string("export run --format ") + format_name(f) +
-                                              " --out " + name);
+    const auto again =
+        cli::feedzone(tmp, std::string("export run --format ") + format_name(f) + " --out " + name);
     EXPECT_EQ(again.code, 2);
     EXPECT_NE(again.err.find("exists; pass --force"), std::string::npos) << again.err;
   }
