@@ -1,5 +1,6 @@
 #!/bin/bash
-# feedzone vs LIGGGHTS 3.8.0 (Debian package) on the "settle" scenes of ../shared/bench/liggghts.
+# feedzone vs LIGGGHTS 3.8.0 (Debian package) on the "settle" and "screw" scenes of the benchmark's
+# LIGGGHTS input decks (not part of this repository; docs/performance.md says where they come from).
 #
 # usage:  bench/run_vs_liggghts.sh            (from anywhere; paths are relative to the repository)
 # env:    SCENES="fall dense"      fall = falling column (in.settle), dense = settled bed (in.settle -var dense 1)
@@ -12,10 +13,11 @@
 #                                  5,000 untimed steps first); feedzone uses its analytic walls
 #         FALL_STEPS=$STEPS DENSE_STEPS=$STEPS SCREW_STEPS=$STEPS   per-scene overrides (the fall scene's cost per step grows as
 #                                  the column lands, so only full 20,000-step fall runs compare with the
-#                                  shared README's figures; the dense bed's cost per step is steady)
+#                                  decks' README figures; the dense bed's cost per step is steady)
 #         BUILD=1                  build build/feedzone first (cmake --build build -j2 --target feedzone)
 #         FEEDZONE=build/feedzone  binary to measure (a snapshot copy is taken, see below)
-#         LIGGGHTS_DIR=../shared/bench/liggghts   read-only source of the decks
+#         LIGGGHTS_DIR=../shared/bench/liggghts   read-only folder holding the decks (outside the
+#                                  repository; the default is relative to the repository's root)
 #         OUT=bench/out            scratch folder (git-ignored)
 #         BED_ONLY=1               only make the settled bed, then stop
 #         NSETTLE=80000 NP=2       passed through to prep_bed.sh (settling steps, ranks) when the bed is made
@@ -23,7 +25,7 @@
 # What it does:
 #   1. checks for liggghts and mpirun (installs Debian's liggghts and openmpi-bin with apt-get if missing);
 #   2. copies the LIGGGHTS decks into $OUT/liggghts (LIGGGHTS runs there);
-#   3. makes the settled bed once with the shared prep_bed.sh procedure (80,000 steps on 2 ranks, several
+#   3. makes the settled bed once with the decks' prep_bed.sh procedure (80,000 steps on 2 ranks, several
 #      minutes) and caches it as $OUT/settled_bed.data (reused when present; delete it to remake it);
 #   4. copies the feedzone binary to $OUT/feedzone.snapshot, so that a rebuild by someone else during the
 #      benchmark cannot change the code under test;

@@ -1,8 +1,8 @@
-// The settle benchmark (shared/bench/liggghts/in.settle): 25,000 spheres of 3 mm, 945 kg/m^3,
+// The settle benchmark (the LIGGGHTS deck in.settle): 25,000 spheres of 3 mm, 945 kg/m^3,
 // k = 375 N/m, e = 0.5, mu = 0.29 (pairs and walls), in a cylinder of radius 25.4 mm with a flat
 // floor, dt = 1e-5 s, skin 0.3 d. "fall": inserted at random at rest in a 0.8 m column, the next
 // N steps timed. "dense": a settled bed read from a LAMMPS data file (the one prep_bed.sh
-// writes), the next N steps timed. "screw" (shared/bench/liggghts/in.screw): the seed's Table 2
+// writes), the next N steps timed. "screw" (the LIGGGHTS deck in.screw): the seed's Table 2
 // screw and barrel (D_b 50.8 mm, root radius 15.24 mm, lead 50.8 mm, axial flight thickness
 // 5.08 mm) as a periodic section of six turns, the 11,112 pellets of screw_pellets.data, 100 rpm,
 // dt 1e-5 s; the flight, root and barrel are feedzone's analytic walls where LIGGGHTS uses a

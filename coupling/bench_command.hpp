@@ -1,5 +1,5 @@
-// `feedzone bench`: throughput benchmarks of the engine on scenes that match the LIGGGHTS decks in
-// shared/bench/liggghts (see docs/performance.md). Measures, never asserts.
+// `feedzone bench`: throughput benchmarks of the engine on scenes that match the benchmark's
+// LIGGGHTS input decks (docs/performance.md says where they come from). Measures, never asserts.
 #pragma once
 #include <string>
 #include <vector>

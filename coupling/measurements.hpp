@@ -1,4 +1,4 @@
-// The run's observers (issue 4): what `feedzone run` measures while a case runs, at its own
+// The run's observers: what `feedzone run` measures while a case runs, at its own
 // interval (every output.observe_every_deg of screw rotation, the seed's 90 degrees; every
 // output.observe_interval_s while the screw stands still or in a scene without one), reading the
 // state only:

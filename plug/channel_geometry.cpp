@@ -1,4 +1,4 @@
-// Channel cross-section quantities (theory-notes §1.1) and the geometry checks.
+// Channel cross-section quantities (docs/plug-model.md §1) and the geometry checks.
 #include "plug/channel_geometry.hpp"
 
 #include <cmath>
@@ -15,18 +15,18 @@ CrossSection cross_section(double D_b, double H, double L, double e, int p,
   CrossSection c{};
   c.barrel_diameter = D_b;
   c.depth = H;
-  c.mean_diameter = D_b - H;        // theory-notes §1.1: Dbar = D_b - H
-  c.root_diameter = D_b - 2.0 * H;  // theory-notes §1.1: D_s = D_b - 2H
-  // theory-notes §1.1: tan theta(D) = L / (pi D)
+  c.mean_diameter = D_b - H;        // docs/plug-model.md §1: Dbar = D_b - H
+  c.root_diameter = D_b - 2.0 * H;  // docs/plug-model.md §1: D_s = D_b - 2H
+  // docs/plug-model.md §1: tan theta(D) = L / (pi D)
   c.helix_barrel = std::atan(L / (pi * D_b));
   c.helix_mean = std::atan(L / (pi * c.mean_diameter));
   c.helix_root = std::atan(L / (pi * c.root_diameter));
-  // theory-notes §1.1: W(D) = (L/p) cos theta(D) - e
+  // docs/plug-model.md §1: W(D) = (L/p) cos theta(D) - e
   const double lp = L / static_cast<double>(p);
   c.width_barrel = lp * std::cos(c.helix_barrel) - e;
   c.width_mean = lp * std::cos(c.helix_mean) - e;
   c.width_root = lp * std::cos(c.helix_root) - e;
-  // theory-notes eq (1.1): annulus pi*Dbar*H; eq (1.2): minus p*e*H/sin(thetabar) for the flights
+  // docs/plug-model.md eq (1.1): annulus pi*Dbar*H; eq (1.2): minus p*e*H/sin(thetabar) (flights)
   const double annulus = pi * c.mean_diameter * H;
   c.flow_area = area == FlowArea::annulus
                     ? annulus

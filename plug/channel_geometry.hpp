@@ -1,6 +1,6 @@
 // Geometry of the screw channel seen by the solid plug: barrel diameter, lead, flight width,
 // number of flights and the channel depth H(l) (constant, or tabulated along the axial position
-// l for a compression section). Gives the local cross-section quantities of theory-notes §1.1:
+// l for a compression section). Gives the local cross-section quantities of docs/plug-model.md §1:
 // mean and root diameters, helix angles, channel widths and the axial flow area.
 #pragma once
 
@@ -9,8 +9,8 @@
 namespace fz::plug {
 
 // Which axial area carries the plug. Annulus: pi*Dbar*H, the textbook Darnell–Mol output formula
-// (flight width neglected, theory-notes eq (1.1)). Channel: annulus minus the flights' axial
-// thickness, theory-notes eq (1.2).
+// (flight width neglected, docs/plug-model.md eq (1.1)). Channel: annulus minus the flights' axial
+// thickness, docs/plug-model.md eq (1.2).
 enum class FlowArea { annulus, channel };
 
 // Local cross-section quantities at one axial position (SI units, angles in rad).
@@ -46,7 +46,7 @@ struct ScrewGeometry {
   CrossSection at(double l) const noexcept;
 };
 
-// Cross-section for depth H (theory-notes §1.1; eq (1.1)/(1.2) for the area).
+// Cross-section for depth H (docs/plug-model.md §1; eq (1.1)/(1.2) for the area).
 CrossSection cross_section(double barrel_diameter, double depth, double lead, double flight_width,
                            int flights, FlowArea area) noexcept;
 

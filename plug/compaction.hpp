@@ -1,6 +1,6 @@
 // Bulk (plug) density rho_b against pressure P: constant, a saturating exponential compaction law
 // given by parameters, or a table. rho_b = phi * rho_s with phi the packing fraction
-// (theory-notes §1.2). The law must be non-decreasing in P (a plug does not loosen when pressed).
+// (docs/plug-model.md §6). The law must be non-decreasing in P (pressing never loosens a plug).
 #pragma once
 
 #include <string>

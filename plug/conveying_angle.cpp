@@ -1,4 +1,4 @@
-// Plug kinematics and the conveying-angle root (theory-notes §1.2, §1.3).
+// Plug kinematics and the conveying-angle root (docs/plug-model.md §2, §3).
 #include "plug/conveying_angle.hpp"
 
 #include <cmath>
@@ -10,23 +10,25 @@
 namespace fz::plug {
 
 double displacement_fraction(double theta, double tb) noexcept {
-  // theory-notes §1.2: V_axial/V_b = tan(theta) tan(theta_b)/(tan(theta)+tan(theta_b)) (re-derived)
+  // docs/plug-model.md §2 (re-derived):
+  // V_axial/V_b = tan(theta) tan(theta_b)/(tan(theta)+tan(theta_b))
   return std::sin(theta) * std::sin(tb) / std::sin(theta + tb);
 }
 
 double angle_from_fraction(double F, double tb) noexcept {
-  // theory-notes §1.4: tan(theta) = F tan(theta_b) / (tan(theta_b) - F)
+  // docs/plug-model.md §2 (inverse): tan(theta) = F tan(theta_b) / (tan(theta_b) - F)
   const double t = std::tan(tb);
   return std::atan2(F * t, t - F);
 }
 
 double downchannel_velocity_at_barrel(double theta, double tb, double V_b) noexcept {
-  // theory-notes §1.2: V_pl = V_b tan(theta) / (sin(theta_b) + tan(theta) cos(theta_b))
+  // docs/plug-model.md §2: V_pl = V_b tan(theta) / (sin(theta_b) + tan(theta) cos(theta_b))
   return V_b * std::sin(theta) / std::sin(theta + tb);
 }
 
 double conveying_angle_closed_form(double K, double M) noexcept {
-  // theory-notes §1.3, solution of eq (1.6): theta = acos(M/R) - delta, R = sqrt(1+K^2), delta = atan K
+  // docs/plug-model.md §3, solution of eq (1.6):
+  // theta = acos(M/R) - delta, R = sqrt(1+K^2), delta = atan K
   return std::acos(M / std::sqrt(1.0 + K * K)) - std::atan(K);
 }
 
@@ -53,7 +55,7 @@ double solve_conveying_angle(double K, double M, const RootOptions& options) {
     throw InputError(m.str());
   }
   BrentRoot root;
-  // theory-notes eq (1.6): cos(theta) - K sin(theta) - M = 0
+  // docs/plug-model.md eq (1.6): cos(theta) - K sin(theta) - M = 0
   return root.solve([K, M](double th) { return std::cos(th) - K * std::sin(th) - M; }, 0.0,
                     half_pi, options, "conveying angle cos(theta) = K sin(theta) + M");
 }

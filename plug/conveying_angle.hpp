@@ -1,4 +1,4 @@
-// Kinematics of the solid plug and the conveying angle theta (theory-notes §1.2): theta is the
+// Kinematics of the solid plug and the conveying angle theta (docs/plug-model.md §2): theta is the
 // angle between the barrel velocity and the barrel's velocity relative to the plug. Gives the
 // axial and down-channel plug velocities, the output fraction F(theta), its inverse, and theta
 // from the balance relation cos(theta) = K sin(theta) + M (eq (1.6)) by GSL root finding with a
@@ -22,7 +22,7 @@ double downchannel_velocity_at_barrel(double theta, double helix_barrel,
 // (0, pi/2). A root exists iff -K < M < 1 (the left side minus the right decreases
 // monotonically for K > 0); otherwise InputError naming the condition and the limit.
 double solve_conveying_angle(double K, double M, const RootOptions& options = {});
-// Closed form of the same: theta = acos(M / sqrt(1+K^2)) - atan(K) (theory-notes §1.3).
+// Closed form of the same: theta = acos(M / sqrt(1+K^2)) - atan(K) (docs/plug-model.md §3).
 double conveying_angle_closed_form(double K, double M) noexcept;
 
 }  // namespace fz::plug

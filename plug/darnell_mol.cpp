@@ -1,4 +1,4 @@
-// Darnell–Mol coefficients, pressure gradient and open-discharge angle (theory-notes §1.3–§1.5).
+// Darnell–Mol coefficients, pressure gradient and open-discharge angle (docs/plug-model.md §3–4).
 #include "plug/darnell_mol.hpp"
 
 #include <cmath>
@@ -15,7 +15,7 @@ BalanceCoefficients darnell_mol_coefficients(const CrossSection& c, double f_b,
 }
 
 double pressure_log_gradient(double theta, const BalanceCoefficients& k) noexcept {
-  // theory-notes eq (1.7): A = [cos theta - K sin theta - M0] / B
+  // docs/plug-model.md eq (1.7): A = [cos theta - K sin theta - M0] / B
   return (std::cos(theta) - k.K * std::sin(theta) - k.M0) / k.B;
 }
 

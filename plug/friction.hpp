@@ -1,7 +1,8 @@
 // Friction coefficient of the plug against a wall (barrel or screw) along the screw: constant, a
 // table against axial position l, or a table against temperature T combined with a temperature
 // profile T(l) along the barrel (the Tadmor–Klein / Broyer–Tadmor idea that friction follows the
-// interface temperature; theory-notes §1.6(a),(c)). Evaluation is noexcept for the ODE RHS.
+// interface temperature; Tadmor & Klein 1970, Tadmor & Broyer, Polym. Eng. Sci. 12 (1972) 378).
+// Evaluation is noexcept for the ODE RHS.
 #pragma once
 
 #include <string>

@@ -29,7 +29,7 @@ std::string fmt_num(double v) {
 // Axial flow area and density at the inlet give the positive-displacement limit G_pd = rho N L A.
 double pd_mass_flow_at(const PlugInput& in, double l, double P) {
   const CrossSection c = in.geometry.at(l);
-  // theory-notes §1.2: theta = 90 deg -> V_axial = N L
+  // docs/plug-model.md §2: theta = 90 deg -> V_axial = N L
   return in.bulk_density.at(P) * in.screw_speed * c.lead * c.flow_area;
 }
 
@@ -53,7 +53,8 @@ LocalState local_state(const PlugInput& in, const StressRatios& k, double G, dou
   s.P = std::exp(std::clamp(lnP, -ln_clamp, ln_clamp));
   s.rho = in.bulk_density.at(s.P);
   const double V_b = pi * in.screw_speed * s.c.barrel_diameter;  // barrel surface speed
-  // theory-notes eq (1.1)/(1.3): G = rho_b * V_b * F(theta) * area  ->  F = G / (rho_b V_b area)
+  // docs/plug-model.md eq (1.1)/(1.3):
+  // G = rho_b * V_b * F(theta) * area  ->  F = G / (rho_b V_b area)
   const double F = G / (s.rho * V_b * s.c.flow_area);
   if (!(F < std::tan(s.c.helix_barrel))) {
     s.status = LocalStatus::above_displacement_limit;
@@ -65,8 +66,8 @@ LocalState local_state(const PlugInput& in, const StressRatios& k, double G, dou
     s.status = LocalStatus::flights_lock;
     return s;
   }
-  s.A = pressure_log_gradient(s.theta, bc);  // theory-notes eq (1.7), per unit zbar
-  // theory-notes §1.4: d(ln P)/dl = A / sin(thetabar)  (dzbar = dl / sin(thetabar))
+  s.A = pressure_log_gradient(s.theta, bc);  // docs/plug-model.md eq (1.7), per unit zbar
+  // docs/plug-model.md §4: d(ln P)/dl = A / sin(thetabar)  (dzbar = dl / sin(thetabar))
   s.dlnP_dl = s.A / std::sin(s.c.helix_mean);
   s.torque_per_length = screw_torque_per_length(s.c, s.f_b, k, s.theta, s.P, s.P * s.A);
   s.v_axial = V_b * F;
@@ -285,7 +286,7 @@ OpenDischarge open_discharge(const PlugInput& in) {
   od.coefficients = balance_coefficients(c, f_b, in.screw_friction.at(0.0), in.effective_ratios());
   od.conveying_angle = open_discharge_angle(od.coefficients, f_b, in.angle_root);
   const double V_b = pi * in.screw_speed * c.barrel_diameter;
-  // theory-notes eq (1.3): G0 = rho_b V_b F(theta0) area
+  // docs/plug-model.md eq (1.3): G0 = rho_b V_b F(theta0) area
   od.mass_flow = in.bulk_density.at(in.pressure_in) * V_b *
                  displacement_fraction(od.conveying_angle, c.helix_barrel) * c.flow_area;
   od.specific_output = specific_output_kg_per_h_per_rpm(od.mass_flow, in.screw_speed);

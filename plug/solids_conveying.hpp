@@ -1,6 +1,6 @@
 // The plug section as a whole: inputs (geometry, speed, friction laws, bulk-density law, stress
 // ratios, inlet pressure, tolerances), the pressure profile along the screw from CVODE with the
-// mass flow G fixed (state ln P, independent variable the axial position l, theory-notes §1.4),
+// mass flow G fixed (state ln P, independent variable the axial position l, docs/plug-model.md §4),
 // the end-pressure mode (G by GSL root finding over CVODE solves), and the open-discharge output.
 // Darnell–Mol and Tadmor–Klein (anisotropic stresses) share this interface.
 #pragma once
@@ -79,8 +79,8 @@ struct PlugSolution {
   int mass_flow_evaluations = 0;   // CVODE solves used (end-pressure mode)
 };
 
-// Open-discharge angle and output at the inlet cross-section (theory-notes §1.5). InputError if
-// no theta0 exists in (0, 90 deg).
+// Open-discharge angle (A(theta0) = 0, docs/plug-model.md §3) and output at the inlet
+// cross-section. InputError if no theta0 exists in (0, 90 deg).
 OpenDischarge open_discharge(const PlugInput& input);
 // Pressure profile for a given mass flow G [kg/s] (0 < G < positive-displacement limit).
 PlugSolution solve_given_mass_flow(const PlugInput& input, double mass_flow);

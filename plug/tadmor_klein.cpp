@@ -1,6 +1,6 @@
-// Anisotropic plug-element balances (theory-notes §1.3, §1.6(b)); derivation in
-// docs/plug-model.md §3. Per unit axial length dl: dz_b = dl/sin(theta_b), dzbar = dl/sin(thetabar),
-// dz_s = dl/sin(theta_s).
+// Anisotropic plug-element balances (Darnell & Mol 1956, Tadmor & Klein 1970, with Schneider's
+// 1969 wall stress ratios); derivation in docs/plug-model.md §3. Per unit axial length dl:
+// dz_b = dl/sin(theta_b), dzbar = dl/sin(thetabar), dz_s = dl/sin(theta_s).
 #include "plug/tadmor_klein.hpp"
 
 #include <cmath>
@@ -30,16 +30,17 @@ BalanceCoefficients balance_coefficients(const CrossSection& c, double f_b, doub
   if (!(denom > 0.0) || !(f_b > 0.0)) return r;
   const double Dm_Db = c.mean_diameter / c.barrel_diameter;
   const double Ds_Db = c.root_diameter / c.barrel_diameter;
-  // theory-notes eq (1.6): K = (Dbar/D_b)(sin thetabar + f_s cos thetabar)/(cos thetabar - f_s sin thetabar)
+  // docs/plug-model.md eq (1.6):
+  // K = (Dbar/D_b)(sin thetabar + f_s cos thetabar)/(cos thetabar - f_s sin thetabar)
   r.K = Dm_Db * (std::sin(tm) + f_s * std::cos(tm)) / denom;
   const double arm_m = r.K + Dm_Db / std::tan(tm);  // K + (Dbar/D_b) cot thetabar
   const double arm_s = r.K + Ds_Db / std::tan(ts);  // K + (D_s/D_b) cot theta_s
   const double fr = f_s / f_b;
-  // theory-notes §1.6(b) (Schneider ratios; K_i = 1 gives eq (1.6)'s M0):
+  // Schneider's stress ratios (docs/plug-model.md §3; K_i = 1 gives Darnell–Mol's M0):
   // M0 = (K_f/K_b) 2 (H/W_b)(f_s/f_b) sin theta_b arm_m + (K_s/K_b)(W_s/W_b)(f_s/f_b) sin theta_b arm_s
   r.M0 = (k.flight / k.barrel) * 2.0 * (c.depth / c.width_barrel) * fr * std::sin(tb) * arm_m +
          (k.root / k.barrel) * (c.width_root / c.width_barrel) * fr * std::sin(tb) * arm_s;
-  // theory-notes §1.4/§1.6(b): B = (1/K_b)(Wbar/W_b)(H/f_b) sin theta_b arm_m
+  // docs/plug-model.md §3: B = (1/K_b)(Wbar/W_b)(H/f_b) sin theta_b arm_m
   r.B = (1.0 / k.barrel) * (c.width_mean / c.width_barrel) * (c.depth / f_b) * std::sin(tb) * arm_m;
   r.valid = std::isfinite(r.K) && std::isfinite(r.M0) && std::isfinite(r.B) && r.B > 0.0;
   return r;
@@ -49,16 +50,19 @@ ElementResidual element_balance(const CrossSection& c, double f_b, double f_s,
                                 const StressRatios& k, double theta, double Fs, double P,
                                 double dP_dzbar) noexcept {
   const double tb = c.helix_barrel, tm = c.helix_mean, ts = c.helix_root;
-  // theory-notes §1.3 element forces per unit axial length (Darnell & Mol 1956; Tadmor & Klein 1970)
+  // Element forces per unit axial length (docs/plug-model.md §3; Darnell & Mol 1956, Tadmor &
+  // Klein 1970)
   const double F1 = f_b * k.barrel * P * c.width_barrel / std::sin(tb);  // barrel friction
   const double F2 = f_s * k.root * P * c.width_root / std::sin(ts);      // root friction
   const double F56 = f_s * (2.0 * k.flight * P * c.depth / std::sin(tm) + Fs);  // flank friction
   const double F7 = c.depth * c.width_mean * dP_dzbar / std::sin(tm);   // end-face pressure
   ElementResidual r;
-  // theory-notes eq (1.4): -F1 sin(theta) - F2 sin(theta_s) - (F5+F6+F7) sin(thetabar) + F* cos(thetabar) = 0
+  // docs/plug-model.md eq (1.4):
+  // -F1 sin(theta) - F2 sin(theta_s) - (F5+F6+F7) sin(thetabar) + F* cos(thetabar) = 0
   r.axial_force = -F1 * std::sin(theta) - F2 * std::sin(ts) - (F56 + F7) * std::sin(tm) +
                   Fs * std::cos(tm);
-  // theory-notes eq (1.5), halved arms: F1 cos(theta) D_b - F2 cos(theta_s) D_s - (F5+F6+F7) cos(thetabar) Dbar - F* sin(thetabar) Dbar = 0
+  // docs/plug-model.md eq (1.5), halved arms:
+  // F1 cos(theta) D_b - F2 cos(theta_s) D_s - (F5+F6+F7) cos(thetabar) Dbar - F* sin(thetabar) Dbar = 0
   r.torque = 0.5 * (F1 * std::cos(theta) * c.barrel_diameter -
                     F2 * std::cos(ts) * c.root_diameter -
                     (F56 + F7) * std::cos(tm) * c.mean_diameter -
@@ -70,7 +74,8 @@ double screw_torque_per_length(const CrossSection& c, double f_b, const StressRa
                                double theta, double P, double dP_dzbar) noexcept {
   const double F1 = f_b * k.barrel * P * c.width_barrel / std::sin(c.helix_barrel);
   const double F7 = c.depth * c.width_mean * dP_dzbar / std::sin(c.helix_mean);
-  // theory-notes eq (1.5) rearranged: screw-side torque = F1 cos(theta) D_b/2 - F7 cos(thetabar) Dbar/2
+  // docs/plug-model.md eq (1.5) rearranged:
+  // screw-side torque = F1 cos(theta) D_b/2 - F7 cos(thetabar) Dbar/2
   return static_cast<double>(c.flights) * 0.5 *
          (F1 * std::cos(theta) * c.barrel_diameter -
           F7 * std::cos(c.helix_mean) * c.mean_diameter);

@@ -1,7 +1,7 @@
 // Force and torque balance on a plug element with anisotropic wall stresses: the Tadmor–Klein
-// differential element (theory-notes §1.3, §1.6(a)) generalised with normal-stress ratios
-// K_b, K_s, K_f on barrel, root and flights relative to the down-channel stress P (Schneider
-// 1969; theory-notes §1.6(b)). Darnell–Mol is the special case K_b = K_s = K_f = 1.
+// differential element (Tadmor & Klein 1970; docs/plug-model.md §3) generalised with
+// normal-stress ratios K_b, K_s, K_f on barrel, root and flights relative to the down-channel
+// stress P (Schneider 1969). Darnell–Mol is the special case K_b = K_s = K_f = 1.
 // Provides (i) the raw axial-force and torque residuals of eqs (1.4)/(1.5) with the unknown
 // flight force F*, used to check the eliminated form, and (ii) the coefficients K, M0, B of the
 // eliminated relation cos(theta) - K sin(theta) = M0 + B (1/P) dP/dzbar.

@@ -368,7 +368,7 @@ def plot_sweep(d):
 
 
 def plot_transition_study(d, s):
-    """The transition-location study (issue 6) against the one swept key, from each run folder's
+    """The transition-location study against the one swept key, from each run folder's
     summary.json: (a) the transition in L/D with its uncertainty, a run with none inside the DEM
     domain drawn at the DEM's end (the back-pressure zone's upstream face) as an open triangle;
     (b) the DEM's mass flow; (c) the largest packing and coordination the window-mean profile

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The validation report against the seed paper (issue 7), from the Table 3 run folders.
+"""The validation report against the seed paper, from the Table 3 run folders.
 
 usage: scripts/validation_report.py RUNS_DIR [--plug PLUG_DIR] [--plug-dem PLUG_DEM_DIR]
                                     [--plug-dem-density RHO] [--settle SETTLE_DIR]

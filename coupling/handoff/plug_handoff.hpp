@@ -3,8 +3,8 @@
 // the section from the transition to the end of the solids-conveying length, solved with the
 // DEM's mass flow given (plug::solve_given_mass_flow) for the pressure profile; and, for
 // comparison, the plug model's own open-discharge prediction for the same extruder. All values
-// are SI and pass through unchanged (theory-notes §5.3: P1 = sigma, rho_b = phi rho_s, theta from
-// G via eq 1.3).
+// are SI and pass through unchanged (P1 = the DEM's mean normal stress sigma, rho_b = phi rho_s,
+// theta from G via docs/plug-model.md eq 1.3).
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -1,6 +1,6 @@
 // Where the loose pellets of the DEM become a plug: the transition detector. It reads the DEM's
 // axial profile along the channel (bins along the screw axis x, averaged over several windows,
-// e.g. the last revolutions), applies the plug-onset criteria of theory-notes §5 (packing
+// e.g. the last revolutions), applies the plug-onset criteria of docs/coupling.md §1 (packing
 // fraction and mechanical coordination number at the frictional jamming point, optionally a
 // stress floor and a rigid-body test on the down-channel velocity), requires them to hold over a
 // stated length downstream, and reports the location in m, L/D and turns with its uncertainty, or
@@ -27,14 +27,17 @@ struct AxialProfile {
   std::vector<double> fluctuation;  // std(v_down) / |mean(v_down)| [-], optional
 };
 
-// Plug-onset criteria (theory-notes §5.1, §5.3). Defaults:
+// Plug-onset criteria (docs/coupling.md §1). Defaults:
 // - min_packing 0.58: the lower end of Silbert's friction-dependent jamming packing
 //   phi_c(mu) ~ 0.58-0.60 at mu ~ 0.3 (Silbert, Soft Matter 6 (2010) 2918), i.e. above random
 //   loose packing 0.555 (Onoda & Liniger, PRL 64 (1990) 2727) and below RCP 0.64.
 // - min_coordination 4.5: the lower end of Silbert's z_c(mu) ~ 4.5-5 at mu ~ 0.3, stricter than
-//   the frictional isostatic bound d + 1 = 4 (theory-notes §5.3 (ii) "stricter 4.5").
-// - min_pressure (off by default): e.g. 10 rho_b g H ~ 550 Pa for the seed (§5.3 (iii)).
-// - max_fluctuation (off by default): e.g. 0.2 (§5.3 (iv); open discharge shows ~10).
+//   the frictional isostatic bound d + 1 = 4 (the high-friction limit of z_c; Song, Wang &
+//   Makse, Nature 453 (2008) 629).
+// - min_pressure (off by default): e.g. ten times the gravity stress of a full channel,
+//   10 rho_b g H ~ 550 Pa for the seed.
+// - max_fluctuation (off by default): e.g. 0.2, a plug moving as a rigid body (the seed's open
+//   discharge shows ~10).
 // - sustain_length: the criteria must hold in every bin of a contiguous run at least this long
 //   along x, starting at the transition bin; <= 0 means half a lead (half a turn, L/2).
 // - windows_required: how many windows must show a transition; 0 = all of them.

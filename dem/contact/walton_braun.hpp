@@ -1,7 +1,8 @@
 // Walton–Braun contact: hysteretic linear normal spring (loading k1, unloading/reloading k2) and
 // Walton's history-dependent tangential force with Mindlin–Deresiewicz stiffness degradation.
 // Sources: Walton & Braun, J. Rheol. 30 (1986) 949; seed paper eqs 1-10 (eq 1's labels are
-// transposed in the seed; theory-notes §3.1 has the consistent form used here).
+// transposed in the seed; the form used here loads on k1 and unloads on k2 from the largest
+// overlap, which is continuous at alpha_max and gives e_n = sqrt(k1/k2), seed eq 2).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -45,8 +46,8 @@ struct WaltonBraun {
   static constexpr const char* name = "walton_braun";
   Real stiffest() const { return std::max(p.k1, p.k2); }
 
-  // Normal force magnitude on the hysteresis loop (theory-notes §3.1, MercuryDPM-style branch-free
-  // form): F = max(0, min(k1 a, k2 (a - a0))), a0 = a_max (1 - k1/k2).
+  // Normal force magnitude on the hysteresis loop (Walton & Braun 1986; MercuryDPM-style
+  // branch-free form): F = max(0, min(k1 a, k2 (a - a0))), a0 = a_max (1 - k1/k2).
   Real normal_force(Real overlap, Real& alpha_max) const {
     alpha_max = std::max(alpha_max, overlap);
     const Real a0 = alpha_max * (1.0 - p.k1 / p.k2);

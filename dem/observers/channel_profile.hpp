@@ -1,4 +1,4 @@
-// Channel profiles (issue 4; the seed's Figs 10–12, 14, 15): per-bin packing fraction, pellet
+// Channel profiles (the seed's Figs 10–12, 14, 15): per-bin packing fraction, pellet
 // counts, mean velocities and their fluctuations (radial, down-channel, cross-channel; barrel and
 // screw frame), means of per-pellet scalars (coordination number) and sums of a per-pellet tensor
 // (the Love–Weber sum, for the bin stress), accumulated over a window of observations. It reads

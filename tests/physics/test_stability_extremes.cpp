@@ -1,4 +1,4 @@
-// Numerical stability at the extremes (issue 7): the screw at 1 and 300 rpm, restitution 0.05 and
+// Numerical stability at the extremes: the screw at 1 and 300 rpm, restitution 0.05 and
 // 1, friction 0 and 1, pellets of 0.8 of the channel depth, the time step at and beyond the stable
 // limit, and a bed compressed by a high back pressure. Each either runs with bounded energy, no
 // escapes and a balanced ledger, or stops with a StabilityError whose message names the cause.

@@ -1,8 +1,8 @@
 // `feedzone plug` at the command level (run_plug_command on case files in a temporary folder):
 // the seed case exits 0 and its summary.json holds the headline figures, with the open-discharge
-// specific output equal to theory-notes eq (1.3) computed here from the geometry alone; every bad
-// input the issue lists exits 2 with a message naming the input (file:line:key where the case
-// gives it) and leaves no output folder behind.
+// specific output equal to docs/plug-model.md eq (1.3) computed here from the geometry alone; every
+// bad input tried here (refusals: docs/plug-model.md §5) exits 2 with a message naming the input
+// (file:line:key where the case gives it) and leaves no output folder behind.
 #include "coupling/plug_command.hpp"
 
 #include <gtest/gtest.h>
@@ -99,7 +99,7 @@ void expect_refused(const std::string& case_text, const std::vector<std::string>
   EXPECT_FALSE(fs::exists(out.string() + ".partial")) << "staging folder left for a refused case";
 }
 
-// theory-notes §1.1–1.3 for the seed geometry, written out here independently of fz::plug:
+// docs/plug-model.md §1–3 for the seed geometry, written out here independently of fz::plug:
 // helix angles, widths, K and M0 of eq (1.6), theta0 from its explicit solution, and the
 // open-discharge specific output of eq (1.3), 60 rho_b pi^2 H D_b (D_b - H) F(theta0) [kg/h/rpm].
 struct SeedTheory {
@@ -139,7 +139,7 @@ TEST(PlugCommand, SeedCaseSummaryHoldsTheClosedFormOpenDischargeOutput) {
   EXPECT_EQ(j.at("case").at("hash").get<std::string>(), Case::load(seed_case).hash());
 
   const SeedTheory t;
-  EXPECT_NEAR(t.K, 0.57556, 5e-6);  // the figures theory-notes §1.4 quotes
+  EXPECT_NEAR(t.K, 0.57556, 5e-6);  // the figures docs/plug-model.md §3 quotes
   EXPECT_NEAR(t.M0, 0.75297, 5e-6);
   const auto& od = j.at("open_discharge");
   EXPECT_NEAR(od.at("specific_output_kg_per_h_per_rpm").get<double>(), t.specific_output,

@@ -1,4 +1,4 @@
-// The stability guards through run_case (issue 7): a time step above the stable limit is refused
+// The stability guards through run_case: a time step above the stable limit is refused
 // before anything is written (InputError naming run.dt and the limit; exit 2 from the binary); a
 // run that the overlap guard stops mid-run keeps its last good checkpoint, readable, from a step
 // before the failure, and its error names the cause and that checkpoint; with

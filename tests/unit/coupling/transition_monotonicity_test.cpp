@@ -1,4 +1,4 @@
-// Issue 6: higher back pressure never moves the detected transition downstream. A small DEM case
+// Higher back pressure never moves the detected transition downstream. A small DEM case
 // (the seed's channel over three leads, 2,900 pellets placed at random and left to settle, 100
 // rpm for one revolution, the last half averaged in two windows) is run at three back pressures;
 // the plug builds up against the zone at the DEM's end and grows upstream with the pressure.

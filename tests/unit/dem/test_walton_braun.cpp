@@ -16,7 +16,7 @@ WaltonBraun law(Real k1, Real k2, Real gamma = 1. / 3) {
   return w;
 }
 
-// Reference: the loop written out by hand from theory-notes §3.1.
+// Reference: the Walton–Braun loop (J. Rheol. 30 (1986) 949) written out by hand, branch by branch.
 Real reference(Real a, Real a_max, Real k1, Real k2) {
   if (a >= a_max) return k1 * a;  // virgin loading line
   const Real a0 = a_max * (1 - k1 / k2);

@@ -1,5 +1,5 @@
 // Shared fixture of the plug unit tests: the seed paper's Table 2 extruder (Michelangelli et al.
-// 2011; theory-notes §1.1) with f_b = 0.28, f_s = 0.25, in SI units.
+// 2011; docs/plug-model.md §1) with f_b = 0.28, f_s = 0.25, in SI units.
 #pragma once
 
 #include "plug/solids_conveying.hpp"

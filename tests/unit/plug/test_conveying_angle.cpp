@@ -62,7 +62,7 @@ CrossSection seed_section() {
 
 TEST(ConveyingAngle, SeedGeometryMatchesNotes) {
   const CrossSection c = seed_section();
-  EXPECT_NEAR(c.helix_barrel / deg, 17.657, 1e-3);   // theory-notes §1.1 [C]
+  EXPECT_NEAR(c.helix_barrel / deg, 17.657, 1e-3);   // computed from Table 2
   EXPECT_NEAR(c.helix_mean / deg, 21.697, 1e-3);
   EXPECT_NEAR(c.helix_root / deg, 27.947, 1e-3);
   EXPECT_NEAR(c.width_barrel, 43.327e-3, 1e-6);
@@ -86,7 +86,7 @@ TEST(ConveyingAngle, ClosedFormEqualsDirectForceAndTorqueBalance) {
       for (double fs : {0.1, 0.25}) {
         const double fb = 0.28, P = 1.0e5;
         const BalanceCoefficients bc = balance_coefficients(c, fb, fs, k);
-        const double M = bc.M0 + bc.B * a;  // theory-notes eq (1.6)
+        const double M = bc.M0 + bc.B * a;  // docs/plug-model.md eq (1.6)
         if (!(M < 1.0 && M > -bc.K)) continue;  // no physical root: covered by NoRoot test
         ++checked;
         const double closed = conveying_angle_closed_form(bc.K, M);
@@ -101,8 +101,8 @@ TEST(ConveyingAngle, ClosedFormEqualsDirectForceAndTorqueBalance) {
 }
 
 TEST(ConveyingAngle, NotesAnisotropicExampleLowersOutput) {
-  // theory-notes §1.6(b): K_f = K_s = 1, K_b = 0.874 lowers the seed output to 0.928 kg/h/rpm
-  // at rho_b = 593 (annulus area).
+  // Schneider's ratios (docs/plug-model.md §3): K_f = K_s = 1, K_b = 0.874 lowers the seed output
+  // to 0.928 kg/h/rpm at rho_b = 593 (annulus area).
   PlugInput in = test::seed_input(593.0);
   in.model = PlugModel::tadmor_klein;
   in.stress_ratios = {0.874, 1.0, 1.0};

@@ -1,6 +1,6 @@
 // Unit tests of the CVODE pressure profile: constant coefficients against the closed-form
-// exponential (theory-notes eq (1.7)) over several decades, open discharge, scaling of the output
-// with speed and density, the signs of the friction sensitivities, and the end-pressure mode.
+// exponential (docs/plug-model.md eq (1.7)) over several decades, open discharge, scaling of the
+// output with speed and density, the signs of the friction sensitivities, and the end-pressure mode.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,7 +37,7 @@ TEST(PressureProfile, ConstantCoefficientsMatchClosedFormExponential) {
   ASSERT_EQ(sol.profile.size(), 101u);
   EXPECT_GT(sol.pressure_out / sol.pressure_in, 1e6);  // six decades
   for (const ProfilePoint& p : sol.profile) {
-    const double exact = in.pressure_in * std::exp(a * p.position);  // theory-notes eq (1.7)
+    const double exact = in.pressure_in * std::exp(a * p.position);  // docs/plug-model.md eq (1.7)
     EXPECT_NEAR(p.pressure / exact, 1.0, 1e-8) << "l = " << p.position;
   }
   // Screw torque: p/2 [f_b W_b cos(theta) D_b / sin(theta_b) - H Wbar A cos(thetabar) Dbar / sin(thetabar)] * int P dl
