@@ -1,5 +1,5 @@
 // [coupling]: the DEM -> plug coupling of `feedzone run` (docs/coupling.md): one-way or two-way,
-// the plug-onset criteria of the transition detector (theory-notes §5) with their defaults, the
+// the plug-onset criteria of the transition detector (docs/coupling.md §1) with their defaults, the
 // averaging windows, the hand-off's solids-conveying length and bulk density, and the two-way
 // iteration's relaxation, tolerances and iteration limit.
 #include <fmt/format.h>
@@ -66,7 +66,7 @@ SectionSpec coupling_section() {
   return {
       .name = "coupling",
       .optional = true,
-      .doc = "DEM -> plug coupling of `feedzone run`: transition criteria (theory-notes §5), "
+      .doc = "DEM -> plug coupling of `feedzone run`: transition criteria (plug onset), "
              "averaging windows, hand-off and the two-way iteration. Needs the extruder scene "
              "and the [plug*] sections. docs/coupling.md.",
       .keys =
@@ -86,15 +86,17 @@ SectionSpec coupling_section() {
                .type = ValueType::Real,
                .unit = "Pa",
                .range = Range::closed(0, 1e9),
-               .doc = "Optional stress criterion: mean pressure at least this (theory-notes "
-                      "§5.3: 10 rho_b g H, about 550 Pa for the seed). Left out: not applied.",
+               .doc = "Optional stress criterion: mean pressure at least this (suggested: ten "
+                      "times the gravity stress rho_b g H of a full channel, about 550 Pa for the "
+                      "seed). Left out: not applied.",
                .optional = true},
               {.key = "coupling.max_fluctuation",
                .type = ValueType::Real,
                .unit = "",
                .range = Range::open_closed(0, 100),
                .doc = "Optional rigid-body criterion: std / |mean| of the down-channel velocity "
-                      "at most this (theory-notes §5.3: 0.2). Left out: not applied.",
+                      "at most this (suggested 0.2: a plug moves as a rigid body). Left out: not "
+                      "applied.",
                .optional = true},
               {"coupling.onset", ValueType::String, "-", std::string("persistent"),
                Range::one_of({"persistent", "first"}),

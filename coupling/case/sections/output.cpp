@@ -1,4 +1,4 @@
-// [output]: what a run writes besides summary.json. Other issues add keys here.
+// [output]: what a run writes besides summary.json.
 #include "coupling/case/schema.hpp"
 
 namespace fz::coupling {

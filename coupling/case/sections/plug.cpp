@@ -45,8 +45,8 @@ SectionSpec plug_section() {
                "[plug_stress_ratios]."},
               {"plug.flow_area", ValueType::String, "-", std::string("channel"),
                Range::one_of({"channel", "annulus"}),
-               "Axial area carrying the plug: the channel (flights' volume removed, theory-notes "
-               "eq 1.2) or the full annulus (textbook eq 1.1)."},
+               "Axial area carrying the plug: the channel (flights' volume removed, "
+               "docs/plug-model.md eq 1.2) or the full annulus (textbook eq 1.1)."},
               {"plug.pressure_in", ValueType::Real, "Pa", std::nullopt, Range::open_closed(0, 1e12),
                "Plug pressure P1 at the inlet of the section (the hand-off, about 1 kPa)."},
               {.key = "plug.mass_flow",

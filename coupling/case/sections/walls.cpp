@@ -1,4 +1,4 @@
-// [[walls]]: the static walls of this issue (plane, inside and outside of a cylinder), one table
+// [[walls]]: the static walls (plane, inside and outside of a cylinder), one table
 // per wall.
 #include <fmt/format.h>
 
