@@ -29,7 +29,7 @@
 // inside the sector; otherwise the nearest point is on a radial edge, already a flank t-bound case)
 // are closed-form.
 //
-// Seed approximation and its error (theory notes §3.4; the seed's eqs 12–18 are garbled)
+// Seed approximation and its error (in place of the seed's eqs 12–18, which are garbled in print)
 // ------------------------------------------------------------------------------------------
 // Replacing sin t by t in D with r = ρ cos t gives min_t (u − b t)² + ρ² t² = u² ρ² / (b² + ρ²),
 // i.e. ĝ = u cos φ(ρ), tan φ = b/ρ: the distance to the plane tangent to the flank at (ρ, α).

@@ -88,7 +88,7 @@ class HelicalFlight {
 
   // Exact closest point of the surface (flanks, crest, edges, end caps); gap < 0 inside the band.
   SurfacePoint closest_exact(const Vec3& p) const;
-  // The seed's tangent-plane estimate (theory notes §3.4): gap ≈ (x − x_flank(θ)) cos φ(r) for the
+  // The seed's tangent-plane estimate (error bound in helical_flight.cpp): gap ≈ (x − x_flank(θ)) cos φ(r) for the
   // nearest flank at the pellet's own angle, radial distance for the crest, the two combined in
   // quadrature at crest and root edges; ends are not modelled (the seed's flight is endless).
   SurfacePoint closest_seed_approximate(const Vec3& p) const;

@@ -107,7 +107,7 @@ TEST(ConveyingAngle, NotesAnisotropicExampleLowersOutput) {
   in.model = PlugModel::tadmor_klein;
   in.stress_ratios = {0.874, 1.0, 1.0};
   EXPECT_NEAR(open_discharge(in).specific_output, 0.928, 1e-3);
-  in.stress_ratios = {0.4, 0.4, 0.4};  // one common ratio: theta0 unchanged (§1.6(b))
+  in.stress_ratios = {0.4, 0.4, 0.4};  // one common ratio: M0, hence theta0, unchanged
   EXPECT_NEAR(open_discharge(in).conveying_angle, open_discharge(test::seed_input(593.0)).conveying_angle, 1e-12);
 }
 
