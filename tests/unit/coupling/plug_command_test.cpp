@@ -2,7 +2,7 @@
 // the seed case exits 0 and its summary.json holds the headline figures, with the open-discharge
 // specific output equal to eq (1.3) computed here from the geometry alone, and the back-pressure
 // headline (docs/plug-model.md §7) equal to the constant-coefficient closed form; every bad
-// input the issue lists exits 2 with a message naming the input (file:line:key where the case
+// input tried here exits 2 with a message naming the input (file:line:key where the case
 // gives it) and leaves no output folder behind.
 #include "coupling/plug_command.hpp"
 
