@@ -22,6 +22,8 @@ Barrel::Barrel(const BarrelParams& prm) : params_(prm) {
   const Real hw = 0.5 * prm.opening_width;
   ze_ = std::sqrt(std::max<Real>(0, prm.radius * prm.radius - hw * hw));
   th_e_ = std::acos(std::min<Real>(1, hw / prm.radius));
+  if (prm.has_opening)
+    throat_ = ThroatWalls(prm.radius, prm.opening_x, prm.opening_length, prm.opening_width);
 }
 
 bool Barrel::in_throat_column(const Vec3& p) const {
@@ -98,6 +100,8 @@ SurfacePoint Barrel::closest(const Vec3& p) const {
   const Vec3 arc(0, R * std::cos(th), R * std::sin(th));
   offer(Vec3(params_.opening_x - hl, arc.y(), arc.z()), kRimArcUpstream);
   offer(Vec3(params_.opening_x + hl, arc.y(), arc.z()), kRimArcDownstream);
+  // Behind both the barrel and a throat wall: the nearer one takes the point (see barrel.hpp).
+  if (!open && throat_.nearest(p).d2 < best2) return SurfacePoint::none();
   if (rim) {
     const Real d = std::sqrt(best2);
     sp.gap = open ? d : -d;

@@ -11,9 +11,17 @@
 // otherwise the distance function on the cylinder has no other local minimum, so the closest point
 // is on the rim: clamp onto each line, clamp the angle onto each arc, take the nearest.
 // Angles: y = r cos θ, z = r sin θ; the opening spans θ ∈ (θ_e, π − θ_e), cos θ_e = w / (2 R_b).
+//
+// One-sided (surface_point.hpp): a point outside the cylinder and outside the throat column gets
+// the negative gap to the barrel and a normal back inwards, at any depth; but where the throat's
+// walls (throat_walls.hpp, without a top) are nearer than the barrel, as beside the column above
+// the barrel, the point belongs to those walls and the barrel answers no contact. Without this a
+// pellet that had crossed a throat wall high up would be pulled down towards the barrel's surface
+// tens of millimetres away.
 #pragma once
 #include "dem/core/vec3.hpp"
 #include "dem/walls/surface_point.hpp"
+#include "dem/walls/throat_walls.hpp"
 
 namespace fz::dem {
 
@@ -49,6 +57,7 @@ class Barrel {
  private:
   BarrelParams params_;
   Real ze_, th_e_;
+  ThroatWalls throat_;  // the throat standing on the opening (has_opening only)
 };
 
 }  // namespace fz::dem
