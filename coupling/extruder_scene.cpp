@@ -84,6 +84,7 @@ void build_extruder(const Case& c, DemScene& scene) {
   dem::HelicalFlightParams fp;
   fp.root_radius = Rr;
   fp.barrel_radius = Rb;
+  fp.tip_clearance = c.real("screw.tip_clearance");
   fp.lead = L;
   fp.thickness = c.real("screw.flight_thickness");
   fp.thickness_kind = c.text("screw.flight_thickness_kind") == "normal"

@@ -44,7 +44,7 @@ Vec3 cyl(Real x, Real r, Real th) { return {x, r * std::cos(th), r * std::sin(th
 
 void mesh(Mesher& m, const dem::HelicalFlight& f, int per_turn) {
   const auto& p = f.params();
-  const Real b = f.helix_b(), a = f.axial_thickness();
+  const Real b = f.helix_b(), a = f.axial_thickness(), Rt = f.tip_radius();
   for (int j = 0; j < p.starts; ++j) {
     // Centre of start j: x_c(θ) = x0 + b (θ − θ0 − 2π j / n) (helical_flight.hpp): the full band
     // where it is inside [x0, x1], then the flat-cut end pieces (helical_flight.hpp: the band cut
@@ -57,14 +57,14 @@ void mesh(Mesher& m, const dem::HelicalFlight& f, int per_turn) {
     for (const Real side : {0.5 * a, -0.5 * a})  // pushing (+x) and trailing flank
       m.grid([&](Real u, Real v) {
         const Real th = th0 + u * (th_end - th0);
-        return cyl(xc(th) + side, p.root_radius + v * (p.barrel_radius - p.root_radius), th);
+        return cyl(xc(th) + side, p.root_radius + v * (Rt - p.root_radius), th);
       }, n, 4);
     m.grid([&](Real u, Real v) {  // crest
       const Real th = th0 + u * (th_end - th0);
-      return cyl(xc(th) - 0.5 * a + v * a, p.barrel_radius, th);
+      return cyl(xc(th) - 0.5 * a + v * a, Rt, th);
     }, n, 1);
     const int ne = std::max(2, per_turn * static_cast<int>(std::ceil(a / (2 * kPi * b) * 8)) / 8);
-    const Real Rr = p.root_radius, H = p.barrel_radius - p.root_radius;
+    const Real Rr = p.root_radius, H = Rt - p.root_radius;
     // Start piece, θ in [θ_j − a/2b, θ_j + a/2b]: the pushing flank only (the trailing one is cut
     // away), the crest from x0, and the cap in the plane x = x0.
     const Real ts = thj - 0.5 * a / b;
@@ -74,7 +74,7 @@ void mesh(Mesher& m, const dem::HelicalFlight& f, int per_turn) {
     }, ne, 4);
     m.grid([&](Real u, Real v) {
       const Real th = ts + u * (th0 - ts);
-      return cyl(p.x0 + v * (xc(th) + 0.5 * a - p.x0), p.barrel_radius, th);
+      return cyl(p.x0 + v * (xc(th) + 0.5 * a - p.x0), Rt, th);
     }, ne, 1);
     m.grid([&](Real u, Real v) { return cyl(p.x0, Rr + v * H, ts + u * (th0 - ts)); }, ne, 4);
     // End piece, θ in [θ_end, θ_end + a/b]: the trailing flank, the crest to x1, the cap at x1.
@@ -86,7 +86,7 @@ void mesh(Mesher& m, const dem::HelicalFlight& f, int per_turn) {
     m.grid([&](Real u, Real v) {
       const Real th = th_end + u * (te - th_end);
       const Real lo = xc(th) - 0.5 * a;
-      return cyl(lo + v * (p.x1 - lo), p.barrel_radius, th);
+      return cyl(lo + v * (p.x1 - lo), Rt, th);
     }, ne, 1);
     m.grid([&](Real u, Real v) { return cyl(p.x1, Rr + v * H, th_end + u * (te - th_end)); }, ne, 4);
   }

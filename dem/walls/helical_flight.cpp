@@ -76,13 +76,15 @@ struct HelicalFlight::Best {
 HelicalFlight::HelicalFlight(const HelicalFlightParams& prm) : params_(prm) {
   require(prm.root_radius > 0, "root_radius must be > 0");
   require(prm.barrel_radius > prm.root_radius, "barrel_radius must exceed root_radius");
+  require(prm.tip_clearance >= 0 && prm.barrel_radius - prm.tip_clearance > prm.root_radius,
+          "tip_clearance must be >= 0 and leave the tip above the root");
   require(prm.lead > 0, "lead must be > 0");
   require(prm.thickness > 0, "thickness must be > 0");
   require(prm.starts >= 1, "starts must be >= 1");
   require(prm.x1 > prm.x0, "x1 must exceed x0");
   require(std::isfinite(prm.x0) && std::isfinite(prm.x1), "x0, x1 must be finite");
   Rr_ = prm.root_radius;
-  Rb_ = prm.barrel_radius;
+  Rb_ = prm.barrel_radius - prm.tip_clearance;
   L_ = prm.lead;
   b_ = L_ / (2 * kPi);
   P_ = L_ / prm.starts;
@@ -93,7 +95,7 @@ HelicalFlight::HelicalFlight(const HelicalFlightParams& prm) : params_(prm) {
     a_ = prm.thickness;
   } else {
     const Real rref =
-        prm.thickness_ref_radius > 0 ? prm.thickness_ref_radius : 0.5 * (Rr_ + Rb_);
+        prm.thickness_ref_radius > 0 ? prm.thickness_ref_radius : 0.5 * (Rr_ + prm.barrel_radius);
     // a cos φ(R_ref) = e, cos φ = R_ref / sqrt(R_ref² + b²).
     a_ = prm.thickness * std::sqrt(rref * rref + b_ * b_) / rref;
   }

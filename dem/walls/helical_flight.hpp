@@ -18,7 +18,10 @@
 // the pushing flank of the band behind it and the trailing flank of the band ahead.
 //
 // Solid: at angle θ the band of start j occupies |x − x_c(θ) − m L| ≤ a / 2 (m ∈ Z),
-//   x_c(θ) = x0 + b (θ − θ0) − j L / n,   R_r ≤ r ≤ R_b,   x0 ≤ x ≤ x1,
+//   x_c(θ) = x0 + b (θ − θ0) − j L / n,   R_r ≤ r ≤ R_t,   x0 ≤ x ≤ x1,
+// R_t = R_b − δ the tip radius (δ the radial tip clearance, 0 by default: the tip on the barrel).
+// Below, "crest" is the cylinder r = R_t between the flanks; R_b enters only through R_t and the
+// default R_ref.
 // i.e. at the start plane x = x0 the centre of start j sits at θ0 + 2πj/n. a is the AXIAL thickness
 // (constant: both flanks are true helicoids, the trailing flank being the pushing one turned by
 // θ_e = 2π a / L, as the seed's eq. 15 has it). The band ends are CUT FLAT by the planes x = x0 and
@@ -47,7 +50,8 @@ enum class FlightDistance { Exact, SeedApproximate };
 
 struct HelicalFlightParams {
   Real root_radius = 0;    // R_r [m]
-  Real barrel_radius = 0;  // R_b [m] = flight tip radius (no clearance, as the seed)
+  Real barrel_radius = 0;  // R_b [m]
+  Real tip_clearance = 0;  // δ [m]: flight tip (crest) radius R_t = R_b − δ; 0 as the seed
   Real lead = 0;           // L [m], axial advance of one start per turn
   Real thickness = 0;      // e [m]
   FlightThickness thickness_kind = FlightThickness::Normal;
@@ -101,6 +105,7 @@ class HelicalFlight {
   Real helix_b() const { return b_; }                     // L / 2π [m/rad]
   Real helix_angle(Real r) const;                         // φ(r), tan φ = b / r
   Real normal_thickness_at(Real r) const;                 // a cos φ(r) (developed cylinder)
+  Real tip_radius() const { return Rb_; }                 // R_t = R_b − δ [m]
 
  private:
   struct Best;
@@ -109,7 +114,7 @@ class HelicalFlight {
   Real band_offset(Real px, Real alpha) const;  // x offset from the nearest band centre, [−P/2, P/2)
 
   HelicalFlightParams params_;
-  Real Rr_, Rb_, L_, b_, a_, P_, x0_, x1_, theta0_;
+  Real Rr_, Rb_, L_, b_, a_, P_, x0_, x1_, theta0_;  // Rb_: the tip radius R_t
 };
 
 }  // namespace fz::dem

@@ -119,6 +119,12 @@ static void check_screw(const Case& c, std::vector<std::string>& errors) {
         c.where("screw.channel_depth"), H, Db, 0.5 * Db));
     return;
   }
+  const double clearance = c.real("screw.tip_clearance");
+  if (!(clearance < H))
+    errors.push_back(fmt::format(
+        "{}: screw.tip_clearance = {} m must be below screw.channel_depth = {} m: the flight tip "
+        "(radius D_b/2 - clearance) must stand above the root (allowed: 0 <= clearance < {} m)",
+        c.where("screw.tip_clearance"), clearance, H, H));
   // Axial thickness: e itself, or e / cos(phi) at the mean radius for a normal thickness
   // (dem/walls/helical_flight.hpp).
   double a = e;
@@ -177,6 +183,10 @@ SectionSpec screw_section() {
                .doc = "Axial length of the screw, from the drive-end plate at x = 0 to the "
                       "discharge end (left out with [periodic]).",
                .optional = true},
+              {"screw.tip_clearance", ValueType::Real, "m", 0.0, Range::closed(0, 10),
+               "Radial clearance between the flight tips and the barrel: the tip radius is "
+               "D_b/2 - tip_clearance (below screw.channel_depth). 0 = the seed's geometry, tips "
+               "on the barrel; real screws have some 0.1-0.3 mm (docs/extruder-scene.md)."},
               {"screw.start_angle", ValueType::Real, "rad", 0.0, Range::closed(-7, 7),
                "Angle of the first flight's centre at x = 0 (y = r cos, z = r sin)."},
               {"screw.friction", ValueType::Real, "", 0.25, Range::closed(0, 10),
