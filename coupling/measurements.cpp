@@ -43,6 +43,9 @@ constexpr SeriesSpec kSeries[] = {
     {"barrel_load_N", "N", "magnitude of the pellets' force on the barrel at the observation"},
     {"coordination_mean", "1", "mean number of load-bearing contacts per pellet (pellets and walls)"},
     {"max_overlap_fraction", "1", "largest overlap over the smaller diameter, at the observation"},
+    {"max_pellet_speed_m_s", "m/s",
+     "largest pellet speed at the end of any step since the previous observation (a pellet "
+     "ejected from a pinch shows here)"},
 };
 constexpr std::size_t kNSeries = std::size(kSeries);
 std::size_t series_index(const std::string& name) {
@@ -196,6 +199,12 @@ void Measurements::before_step(dem::System& sys, double turn) {
 }
 
 void Measurements::after_step(const dem::System& sys, const ExtruderScene* ex, double turn) {
+  const double v = sys.stats().max_speed;
+  speed_interval_max_ = std::max(speed_interval_max_, v);
+  if (v > speed_run_max_) {
+    speed_run_max_ = v;
+    speed_run_max_time_ = sys.time();
+  }
   if (turn == 0)
     idle_ += sys.settings().dt;
   else
@@ -297,6 +306,8 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
   for (double v : z) zsum += v;
   put("coordination_mean", n ? zsum / static_cast<double>(n) : 0.0);
   put("max_overlap_fraction", sys.stats().max_overlap_fraction);
+  put("max_pellet_speed_m_s", speed_interval_max_);
+  speed_interval_max_ = 0;
 
   if (frame_ && ex) {
     double angle = 0, omega = 0;
@@ -564,6 +575,8 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
   o.set("results", "results.h5");
   if (snapshots_) o.set("snapshots", snapshots_->entries().size());
   s.set("measurements", o);
+  s.set("max_pellet_speed_m_s", speed_run_max_);
+  s.set("max_pellet_speed_time_s", speed_run_max_time_);
   if (flow_) {
     const double span = window_time1_ - window_time0_;
     const double mean = span > 0 ? (window_mass1_ - window_mass0_) / span * 3600 : 0.0;
@@ -627,6 +640,7 @@ void Measurements::save(CheckpointMeta& m) const {
                           window_time1_,   window_open_ ? 1.0 : 0.0,
                           torque_sum_prev_, power_sum_prev_, time_prev_,
                           static_cast<double>(coord_window_n_)};
+  m.arrays["obs.speed"] = {speed_interval_max_, speed_run_max_, speed_run_max_time_};
   m.arrays["obs.times"] = times_;
   for (std::size_t k = 0; k < kNSeries; ++k) m.arrays[std::string("obs.series.") + kSeries[k].name] = series_[k];
   m.arrays["obs.packing_by_turn"] = packing_by_turn_;
@@ -684,7 +698,19 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
   time_prev_ = f[10];
   coord_window_n_ = static_cast<std::size_t>(f[11]);
   times_ = array("obs.times");
-  for (std::size_t k = 0; k < kNSeries; ++k) series_[k] = array(std::string("obs.series.") + kSeries[k].name);
+  for (std::size_t k = 0; k < kNSeries; ++k) {
+    const std::string key = std::string("obs.series.") + kSeries[k].name;
+    // A checkpoint written before the speed column existed: its earlier rows are unknown (NaN).
+    if (k == series_index("max_pellet_speed_m_s") && !m.arrays.count(key))
+      series_[k].assign(times_.size(), std::numeric_limits<double>::quiet_NaN());
+    else
+      series_[k] = array(key);
+  }
+  if (const auto it = m.arrays.find("obs.speed"); it != m.arrays.end() && it->second.size() == 3) {
+    speed_interval_max_ = it->second[0];
+    speed_run_max_ = it->second[1];
+    speed_run_max_time_ = it->second[2];
+  }
   packing_by_turn_ = array("obs.packing_by_turn");
   coord_start_ = array("obs.coord_start");
   coord_window_ = array("obs.coord_window");

@@ -5,7 +5,8 @@
 //   - time series: pellets in the domain, kinetic energy, output rate through the cross-section
 //     at output.flow_section_LD (net mass crossing it, dem/observers/section_flow.hpp), screw
 //     torque and drive power over the interval, barrel load, mean coordination number, packing
-//     fraction of each turn of the channel (the seed's "solids pulsing"), largest overlap;
+//     fraction of each turn of the channel (the seed's "solids pulsing"), largest overlap,
+//     largest pellet speed over the interval;
 //   - profiles along the channel (bins of output.profile_bin_rad) and across it at
 //     output.across_LD (dem/observers/channel_profile.hpp), averaged over the window (the part of
 //     the run after output.average_start_fraction of its duration): packing, velocities in the
@@ -151,6 +152,8 @@ class Measurements {
   double window_mass0_ = 0, window_time0_ = 0, window_mass1_ = 0, window_time1_ = 0;
   bool window_open_ = false;
   double torque_sum_prev_ = 0, power_sum_prev_ = 0, time_prev_ = 0;
+  double speed_interval_max_ = 0;  // largest pellet speed since the last observation [m/s]
+  double speed_run_max_ = 0, speed_run_max_time_ = 0;  // over the run, and when [s]
   std::vector<double> coord_start_, coord_window_;
   std::size_t coord_window_n_ = 0;
   std::unique_ptr<SnapshotWriter> snapshots_;

@@ -659,11 +659,14 @@ void System::add_force_field(ForceField field) { fields_.push_back(std::move(fie
 
 void System::kick(Real half_dt) {
   const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  Real v2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : v2) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
     p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+    v2 = std::max(v2, p_.v[i].squaredNorm());
   }
+  stats_.max_speed = std::sqrt(v2);
 }
 
 void System::step() {

@@ -53,6 +53,9 @@ struct StepStats {
   // Largest overlap of the last step, as a fraction of the smaller diameter of the pair (of the
   // particle's diameter for a wall contact): the stability guard reads it.
   double max_overlap_fraction = 0;
+  // Largest particle speed |v| at the end of the last step [m/s] (a pellet ejected from a pinch
+  // shows here before it can reach a wall).
+  double max_speed = 0;
   std::uint64_t particle_steps = 0;   // sum over steps of the particles integrated
   // Cumulative wall-clock time by phase [s] (as LIGGGHTS reports Pair / Neigh / Other).
   double pair_seconds = 0;       // particle-particle forces
