@@ -10,7 +10,10 @@
 namespace fz::dem {
 namespace {
 constexpr Real kPi = std::numbers::pi_v<Real>;
-}
+// Behind both barrel and throat, distances within this fraction of the barrel radius of each
+// other are a tie (rounding, as on the rim itself): both act. The same in hopper_throat.cpp.
+constexpr Real kTie = 1e-12;
+}  // namespace
 
 Barrel::Barrel(const BarrelParams& prm) : params_(prm) {
   if (!(prm.radius > 0)) throw std::invalid_argument("Barrel: radius must be > 0");
@@ -100,8 +103,10 @@ SurfacePoint Barrel::closest(const Vec3& p) const {
   const Vec3 arc(0, R * std::cos(th), R * std::sin(th));
   offer(Vec3(params_.opening_x - hl, arc.y(), arc.z()), kRimArcUpstream);
   offer(Vec3(params_.opening_x + hl, arc.y(), arc.z()), kRimArcDownstream);
-  // Behind both the barrel and a throat wall: the nearer one takes the point (see barrel.hpp).
-  if (!open && throat_.nearest(p).d2 < best2) return SurfacePoint::none();
+  // Behind both the barrel and a throat wall: the nearer one takes the point (see barrel.hpp);
+  // on a tie (within rounding, as on the rim itself) both do.
+  if (!open && std::sqrt(throat_.nearest(p).d2) < std::sqrt(best2) - kTie * R)
+    return SurfacePoint::none();
   if (rim) {
     const Real d = std::sqrt(best2);
     sp.gap = open ? d : -d;

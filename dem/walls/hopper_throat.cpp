@@ -6,6 +6,10 @@
 #include <stdexcept>
 
 namespace fz::dem {
+namespace {
+// A tie between barrel and throat behind both: as in barrel.cpp.
+constexpr Real kTie = 1e-12;
+}  // namespace
 
 Barrel HopperThroat::barrel_for(const HopperThroatParams& prm) {
   if (!(prm.barrel_radius > 0)) throw std::invalid_argument("HopperThroat: barrel_radius must be > 0");
@@ -48,10 +52,14 @@ bool HopperThroat::maybe_within(const Vec3& p, Real cutoff) const {
 
 SurfacePoint HopperThroat::closest(const Vec3& p) const {
   const bool open = open_side(p);
-  // Behind both walls: the barrel decides which of the two takes the point (barrel.hpp).
-  if (!open && !barrel_.closest(p).is_none()) return SurfacePoint::none();
   const ThroatWalls::Nearest n = walls_.nearest(p);
   const Real d = std::sqrt(n.d2);
+  // Behind both walls the nearer takes the point, both on a tie (barrel.hpp); the barrel's answer
+  // is none exactly when the throat is the nearer.
+  if (!open) {
+    const SurfacePoint b = barrel_.closest(p);
+    if (!b.is_none() && -b.gap < d - kTie * params_.barrel_radius) return SurfacePoint::none();
+  }
   SurfacePoint sp;
   sp.gap = open ? d : -d;
   sp.patch = n.bottom ? kBottomEdge : n.wall;

@@ -9,7 +9,7 @@
 // Open side: inside the column |x − x_h| < l/2, |y| < w/2, z > 0, or inside the barrel (r < R_b).
 // One-sided (surface_point.hpp): a point on the closed side gets the negative gap to the nearest
 // wall and its normal back into the column, at any depth, unless the barrel is nearer (then the
-// barrel takes it and the throat answers no contact; the barrel decides, so the two agree).
+// barrel takes it and the throat answers no contact; both act only on a tie within rounding).
 //
 // Exact closest point: per wall, the projection onto its plane when it lands in the wall's region,
 // else the nearest point of the region's boundary (the vertical side lines and, for the x walls,

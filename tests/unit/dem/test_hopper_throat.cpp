@@ -1,6 +1,6 @@
 // HopperThroat: closest point against a brute force (dense grid on each wall region, masked by the
 // barrel arc, plus golden refinement along every boundary curve; the walls have no top), signs,
-// normals, cheap reject; behind both walls exactly one of barrel and throat takes a point.
+// normals, cheap reject; behind both walls the nearer of barrel and throat takes a point.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,9 +40,11 @@ TEST(HopperThroat, AgainstBruteForce) {
     const bool open = (std::abs(p.x() - prm.x) < hl && std::abs(p.y()) < hw && p.z() > 0) ||
                       std::hypot(p.y(), p.z()) < R;
     if (!open) {
-      // Behind both walls exactly one of barrel and throat takes the point.
+      // Behind both walls the nearer of barrel and throat takes the point (both only on a tie).
       ++n_closed;
-      ASSERT_NE(sp.is_none(), barrel.closest(p).is_none()) << p.transpose();
+      const auto b = barrel.closest(p);
+      ASSERT_FALSE(sp.is_none() && b.is_none()) << p.transpose();
+      if (!sp.is_none() && !b.is_none()) ASSERT_NEAR(sp.gap, b.gap, 1e-12) << p.transpose();
       if (sp.is_none()) continue;
     }
     n_above += p.z() > zt;
