@@ -1,6 +1,7 @@
 // The extruder scene from a case: impossible geometry is refused naming the key (file:line), a
 // case builds only what it declares (no hopper: no hopper walls; periodic: no end plates, flights
 // past the period), and the screw speed table turns the screw by the integral of the speed.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,6 +87,34 @@ TEST(ExtruderCase, FlightThickerThanTheLeadIsRefused) {
 TEST(ExtruderCase, PelletLargerThanTheChannelDepthIsRefused) {
   expect_refused(with_line(periodic_case(), 9, "diameter = 0.011"), 9,
                  {"particles.diameter = 0.011", "screw.channel_depth"});
+}
+
+// The tip clearance must leave the tip above the root (below H = 10.16 mm) and not be negative.
+TEST(ExtruderCase, TipClearanceOutsideTheChannelDepthIsRefused) {
+  expect_refused(with_line(periodic_case(), 22, "tip_clearance = 0.011"), 22,
+                 {"screw.tip_clearance = 0.011", "screw.channel_depth = 0.01016",
+                  "0 <= clearance < 0.01016"});
+  expect_refused(with_line(periodic_case(), 22, "tip_clearance = -0.0001"), 22,
+                 {"screw.tip_clearance", "[0, 10]"});
+}
+
+// A clearance puts the flight's crest at D_b/2 - clearance: a point 0.1 mm under the barrel above
+// the band's centre is 0.154 mm outside the flight with the deck's 0.254 mm, 0.1 mm inside it
+// without.
+TEST(ExtruderCase, TipClearanceLowersTheCrest) {
+  TempDir tmp;
+  for (const double clearance : {0.0, 0.000254}) {
+    const Case c = Case::load(tmp.write(
+        "c.toml", with_line(periodic_case(), 22, fmt::format("tip_clearance = {}", clearance))));
+    DemScene scene = build_dem_scene(c);
+    const auto& f = std::get<dem::HelicalFlight>(scene.system.walls()[2].shape);
+    EXPECT_DOUBLE_EQ(f.tip_radius(), 0.0254 - clearance);
+    // Band centre of start 0 at x = x0 + b (theta - theta0); take theta = pi/2 (top, y = 0).
+    const double b = 0.0508 / (2 * std::numbers::pi);
+    const double x = f.params().x0 + b * (0.5 * std::numbers::pi - f.params().start_angle);
+    const auto sp = f.closest(dem::Vec3(x, 0.0, 0.0254 - 0.0001));
+    EXPECT_NEAR(sp.gap, clearance - 0.0001, 1e-12);
+  }
 }
 
 TEST(ExtruderCase, PeriodNotAWholeNumberOfLeadsIsRefused) {
