@@ -439,6 +439,33 @@ TEST(Reliability, CheckpointWriteFailureExitsOneWithTheMessage) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// A resumed extruder run's summary equals the uninterrupted one's in every key but the timings,
+// the counters of the whole run (neighbour_rebuilds, escape_checks) included.
+
+TEST(Reliability, ResumedExtruderSummaryEqualsTheUninterruptedOne) {
+  TempDir tmp;
+  const std::vector<std::string> sets{"run.duration=0.03", "run.dt=1e-5",
+                                      "output.checkpoint_interval=0.0117", "output.plots=false",
+                                      "screw.guard_interval=100"};
+  const Case c = Case::load(kDemo, sets);
+  RunOptions opt;
+  opt.threads = 1;
+  opt.case_path = kDemo.string();
+  opt.out_dir = tmp.path() / "whole";
+  ASSERT_EQ(run_case(c, opt), 0);
+  opt.out_dir = tmp.path() / "stopped";
+  opt.after_checkpoint = [](const dem::System&) { throw std::runtime_error("stop"); };
+  EXPECT_THROW(run_case(c, opt), std::runtime_error);
+  RunOptions resume;
+  resume.threads = 1;
+  ASSERT_EQ(resume_run(opt.out_dir, resume), 0);
+  const auto ref = summary(tmp.path() / "whole"), res = summary(opt.out_dir);
+  EXPECT_EQ(ref["escape_checks"], 30);  // 3000 steps, every 100
+  EXPECT_GT(ref["neighbour_rebuilds"].get<int>(), 0);
+  expect_same_summary(ref, res);
+}
+
+// ---------------------------------------------------------------------------------------------
 // A run whose final writes failed after its final checkpoint: --resume writes them again.
 
 TEST(Reliability, ResumeRewritesTheOutputsOfARunWhoseFinalWriteFailed) {
