@@ -46,8 +46,10 @@ for trial in $(seq 1 "$TRIALS"); do
   for k in $(seq 1 "$KILLS"); do
     "${cmd[@]}" >>"$out.log" 2>&1 &
     pid=$!
-    # A random moment within the reference run's wall time.
-    delay=$(python3 -c "import random; random.seed($RANDOM); print(round(random.uniform(0.05, 0.95) * $wall, 3))")
+    # A random moment within the reference run's wall time (a resumed run has less left: within
+    # the first 40 % of it).
+    hi=$([[ $k == 1 ]] && echo 0.95 || echo 0.4)
+    delay=$(python3 -c "import random; random.seed($RANDOM); print(round(random.uniform(0.02, $hi) * $wall, 3))")
     sleep "$delay"
     if ((RANDOM % 2)); then sig=INT; kills_int=$((kills_int + 1)); else sig=KILL; kills_9=$((kills_9 + 1)); fi
     kill -s "$sig" "$pid" 2>/dev/null || true

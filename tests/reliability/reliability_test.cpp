@@ -538,12 +538,13 @@ TEST(Reliability, MessagesStayShortAndSayWhatToWrite) {
   Result r = feedzone(tmp, "check " + kDemo.string() + " --set particles.count=3000.0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("write it without the decimal point: 3000"), std::string::npos) << r.err;
-  // A megabyte value is not echoed in full.
-  const std::string huge(1 << 20, 'x');
+  // A long value (100 kB; one command-line argument may hold 128 kB) is not echoed in full.
+  const std::string huge(100000, 'x');
   r = feedzone(tmp, "check " + kDemo.string() + " --set contact.law=" + huge);
   EXPECT_EQ(r.code, 2);
   EXPECT_LT(r.err.size(), 1000u) << r.err.substr(0, 300);
-  EXPECT_NE(r.err.find("(1048576 characters)"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("--set contact.law=xxx"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("(100012 characters)"), std::string::npos) << r.err.substr(0, 300);
   // A negative thread count: the allowed range in a few digits.
   r = feedzone(tmp, "run " + kDemo.string() + " --threads -1");
   EXPECT_EQ(r.code, 2);

@@ -56,6 +56,7 @@ TEST(OutputDir, RefusesNonEmptyFolderWithoutForce) {
   const fs::path dir = tmp.path() / "out";
   fs::create_directories(dir);
   touch(dir / "old.txt", "old");
+  touch(dir / "summary.json", "{}");  // a run folder: --force may replace it
   try {
     OutputDir out(dir, false);
     FAIL() << "an existing non-empty folder was accepted";
@@ -74,6 +75,7 @@ TEST(OutputDir, ForceReplacesOnlyAtCommit) {
   const fs::path dir = tmp.path() / "out";
   fs::create_directories(dir);
   touch(dir / "old.txt", "old");
+  touch(dir / "summary.json", "{}");  // a run folder: --force may replace it
   OutputDir out(dir, true);
   touch(out.path("new.txt"), "new");
   EXPECT_EQ(slurp(dir / "old.txt"), "old");  // still there while the run goes on
@@ -81,7 +83,8 @@ TEST(OutputDir, ForceReplacesOnlyAtCommit) {
   EXPECT_EQ(slurp(dir / "new.txt"), "new");
   EXPECT_FALSE(fs::exists(dir / "old.txt"));
   for (const auto& e : fs::directory_iterator(tmp.path()))  // nothing moved aside is left over
-    EXPECT_EQ(e.path().filename(), "out") << e.path();
+    if (e.path().filename() != "out.lock")                   // (the lock: held until `out` goes)
+      EXPECT_EQ(e.path().filename(), "out") << e.path();
 }
 
 TEST(OutputDir, FailedRunKeepsOldResultsAndPartialOnes) {
@@ -89,6 +92,7 @@ TEST(OutputDir, FailedRunKeepsOldResultsAndPartialOnes) {
   const fs::path dir = tmp.path() / "out";
   fs::create_directories(dir);
   touch(dir / "old.txt", "old");
+  touch(dir / "summary.json", "{}");  // a run folder: --force may replace it
   OutputDir out(dir, true);
   touch(out.path("partial.txt"), "half");
   try {
