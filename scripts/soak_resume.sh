@@ -5,7 +5,9 @@
 # state_hash and the same summary.json in every key but the timings.
 #   scripts/soak_resume.sh [TRIALS] [KILLS] [SEED]     (defaults 10 2 1)
 # Environment: FEEDZONE (default build/feedzone), CASE (default cases/demo.toml), SETS (the
-# overrides, default a 0.15 s demo with checkpoints every 0.01 s), WORK (default a temp folder).
+# overrides, default a 0.4 s demo with checkpoints every 0.02 s), WORK (default a temp folder).
+# A stop counts only when it stopped the run (exit 130 or 137); one that came after the run had
+# finished is counted apart.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS=${1:-10}
@@ -13,7 +15,7 @@ KILLS=${2:-2}
 SEED=${3:-1}
 FEEDZONE=$(realpath "${FEEDZONE:-build/feedzone}")
 CASE=$(realpath "${CASE:-cases/demo.toml}")
-SETS=${SETS:---set run.duration=0.15 --set output.checkpoint_interval=0.01 --set output.plots=false}
+SETS=${SETS:---set run.duration=0.4 --set output.checkpoint_interval=0.02 --set output.plots=false}
 WORK=${WORK:-$(mktemp -d /tmp/feedzone-soak.XXXXXX)}
 mkdir -p "$WORK"
 cd "$WORK"
@@ -37,7 +39,7 @@ sys.exit(1 if bad else 0)
 PY
 }
 
-kills_int=0 kills_9=0 before_checkpoint=0 survived=0 failed=0
+kills_int=0 kills_9=0 too_late=0 before_checkpoint=0 survived=0 failed=0
 for trial in $(seq 1 "$TRIALS"); do
   out="t$trial"
   rm -rf "$out" "$out.partial" "$out.lock"
@@ -51,11 +53,16 @@ for trial in $(seq 1 "$TRIALS"); do
     hi=$([[ $k == 1 ]] && echo 0.95 || echo 0.4)
     delay=$(python3 -c "import random; random.seed($RANDOM); print(round(random.uniform(0.02, $hi) * $wall, 3))")
     sleep "$delay"
-    if ((RANDOM % 2)); then sig=INT; kills_int=$((kills_int + 1)); else sig=KILL; kills_9=$((kills_9 + 1)); fi
+    if ((RANDOM % 2)); then sig=INT; else sig=KILL; fi
     kill -s "$sig" "$pid" 2>/dev/null || true
     wait "$pid" && rc=0 || rc=$?
     echo "  trial $trial: SIG$sig after ${delay} s: exit $rc" >>"$out.log"
-    [[ $rc == 0 ]] && break  # it had finished
+    if [[ $rc == 0 ]]; then too_late=$((too_late + 1)); break; fi  # it had finished
+    case $rc in
+      130) kills_int=$((kills_int + 1)) ;;
+      137) kills_9=$((kills_9 + 1)) ;;
+      *) echo "soak: trial $trial: exit $rc after SIG$sig (log: $WORK/$out.log)" ;;
+    esac
     if [[ -f "$out.partial/checkpoint.h5" ]]; then
       cmd=("$FEEDZONE" run --resume "$out")
     else
@@ -74,7 +81,7 @@ for trial in $(seq 1 "$TRIALS"); do
     echo "soak: trial $trial differs: ${diff:-no summary} (log: $WORK/$out.log)"
   fi
 done
-echo "soak: $TRIALS trials, $((kills_int + kills_9)) stops ($kills_int SIGINT, $kills_9 SIGKILL;" \
-     "$before_checkpoint before the first checkpoint): $survived ended as the uninterrupted run," \
-     "$failed differ"
+echo "soak: $TRIALS trials, $((kills_int + kills_9)) runs stopped ($kills_int by SIGINT, $kills_9 by" \
+     "SIGKILL; $before_checkpoint before the first checkpoint; $too_late signals came after the run" \
+     "had finished): $survived ended as the uninterrupted run, $failed differ"
 [[ $failed == 0 ]]

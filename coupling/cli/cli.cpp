@@ -149,8 +149,10 @@ int run_check(const CommandArgs& a) {
   // The set-up `feedzone run` does before its first step: what run refuses, check refuses.
   const bool dem = check_run_set_up(c);
   for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";
-  std::cout << "ok " << c.hash() << (dem ? "" : " (plug model only: run it with feedzone plug)")
-            << "\n";
+  if (!dem)
+    std::cerr << "feedzone: note: a case of the plug model only (no DEM sections): checked against "
+                 "the schema; run it with feedzone plug\n";
+  std::cout << "ok " << c.hash() << "\n";
   return 0;
 }
 

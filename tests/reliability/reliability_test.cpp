@@ -298,7 +298,8 @@ TEST(Reliability, CheckRefusesWhatRunRefusesWithTheSameMessage) {
   const Result ok = feedzone(
       tmp, "check " + (fs::path(FZ_SOURCE_DIR) / "cases" / "seed" / "plug-table2.toml").string());
   EXPECT_EQ(ok.code, 0) << ok.err;
-  EXPECT_NE(ok.out.find("plug model only"), std::string::npos) << ok.out;
+  EXPECT_EQ(ok.out.rfind("ok ", 0), 0u) << ok.out;
+  EXPECT_NE(ok.err.find("a case of the plug model only"), std::string::npos) << ok.err;
 }
 
 // ---------------------------------------------------------------------------------------------
