@@ -151,9 +151,10 @@ int run_check(const CommandArgs& a) {
   std::string plan;
   const bool dem = check_run_set_up(c, &plan);
   for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";
-  std::cout << "ok " << c.hash() << (dem ? "" : " (plug model only: run it with feedzone plug)")
-            << "\n"
-            << plan;
+  if (!dem)
+    std::cerr << "feedzone: note: a case of the plug model only (no DEM sections): checked against "
+                 "the schema; run it with feedzone plug\n";
+  std::cout << "ok " << c.hash() << "\n" << plan;
   return 0;
 }
 

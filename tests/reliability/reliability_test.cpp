@@ -298,7 +298,8 @@ TEST(Reliability, CheckRefusesWhatRunRefusesWithTheSameMessage) {
   const Result ok = feedzone(
       tmp, "check " + (fs::path(FZ_SOURCE_DIR) / "cases" / "seed" / "plug-table2.toml").string());
   EXPECT_EQ(ok.code, 0) << ok.err;
-  EXPECT_NE(ok.out.find("plug model only"), std::string::npos) << ok.out;
+  EXPECT_EQ(ok.out.rfind("ok ", 0), 0u) << ok.out;
+  EXPECT_NE(ok.err.find("a case of the plug model only"), std::string::npos) << ok.err;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -439,6 +440,33 @@ TEST(Reliability, CheckpointWriteFailureExitsOneWithTheMessage) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// A resumed extruder run's summary equals the uninterrupted one's in every key but the timings,
+// the counters of the whole run (neighbour_rebuilds, escape_checks) included.
+
+TEST(Reliability, ResumedExtruderSummaryEqualsTheUninterruptedOne) {
+  TempDir tmp;
+  const std::vector<std::string> sets{"run.duration=0.03", "run.dt=1e-5",
+                                      "output.checkpoint_interval=0.0117", "output.plots=false",
+                                      "screw.guard_interval=100"};
+  const Case c = Case::load(kDemo, sets);
+  RunOptions opt;
+  opt.threads = 1;
+  opt.case_path = kDemo.string();
+  opt.out_dir = tmp.path() / "whole";
+  ASSERT_EQ(run_case(c, opt), 0);
+  opt.out_dir = tmp.path() / "stopped";
+  opt.after_checkpoint = [](const dem::System&) { throw std::runtime_error("stop"); };
+  EXPECT_THROW(run_case(c, opt), std::runtime_error);
+  RunOptions resume;
+  resume.threads = 1;
+  ASSERT_EQ(resume_run(opt.out_dir, resume), 0);
+  const auto ref = summary(tmp.path() / "whole"), res = summary(opt.out_dir);
+  EXPECT_EQ(ref["escape_checks"], 30);  // 3000 steps, every 100
+  EXPECT_GT(ref["neighbour_rebuilds"].get<int>(), 0);
+  expect_same_summary(ref, res);
+}
+
+// ---------------------------------------------------------------------------------------------
 // A run whose final writes failed after its final checkpoint: --resume writes them again.
 
 TEST(Reliability, ResumeRewritesTheOutputsOfARunWhoseFinalWriteFailed) {
@@ -511,12 +539,13 @@ TEST(Reliability, MessagesStayShortAndSayWhatToWrite) {
   Result r = feedzone(tmp, "check " + kDemo.string() + " --set particles.count=3000.0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("write it without the decimal point: 3000"), std::string::npos) << r.err;
-  // A megabyte value is not echoed in full.
-  const std::string huge(1 << 20, 'x');
+  // A long value (100 kB; one command-line argument may hold 128 kB) is not echoed in full.
+  const std::string huge(100000, 'x');
   r = feedzone(tmp, "check " + kDemo.string() + " --set contact.law=" + huge);
   EXPECT_EQ(r.code, 2);
   EXPECT_LT(r.err.size(), 1000u) << r.err.substr(0, 300);
-  EXPECT_NE(r.err.find("(1048576 characters)"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("--set contact.law=xxx"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("(100012 characters)"), std::string::npos) << r.err.substr(0, 300);
   // A negative thread count: the allowed range in a few digits.
   r = feedzone(tmp, "run " + kDemo.string() + " --threads -1");
   EXPECT_EQ(r.code, 2);
