@@ -23,6 +23,16 @@ dem::ContactLaw make_law(const Case& c) {
   return dem::find_law(c.text("contact.law"))->make(in);  // the schema admits only table names
 }
 
+// Rolling resistance only where a coefficient is above 0: otherwise the force loop is compiled
+// without it (runs without rolling resistance are unchanged bit for bit).
+dem::RollingModel make_rolling(const Case& c) {
+  if (c.real("contact.rolling_friction") == 0 && c.real("contact.wall_rolling_friction") == 0)
+    return dem::NoRolling{};
+  dem::RollingInputs in;
+  in.normal_stiffness = c.real("contact.stiffness");  // k1 (Walton-Braun) or k (linear)
+  return dem::find_rolling(c.text("contact.rolling_model"))->make(in);
+}
+
 dem::Wall make_wall(const Case& c, std::size_t k) {
   const std::string at = fmt::format("walls[{}].", k);
   const std::string type = c.text(at + "type");
@@ -77,6 +87,15 @@ DemScene build_dem_scene(const Case& c) {
   TimeStepInfo ts;
   ts.contact_time = dem::stiff_contact_time(law, m_eff);
   ts.stable_limit = dem::stable_time_step(law, m_eff);
+  // The rolling spring must be resolved like the normal one: the faster of the two sets the step.
+  const dem::RollingModel rolling = make_rolling(c);
+  const double mu_r_max =
+      std::max(c.real("contact.rolling_friction"), c.real("contact.wall_rolling_friction"));
+  const double w_roll = dem::rolling_frequency(rolling, mu_r_max, 2 * m_eff);  // 2 m_eff = m
+  if (w_roll * ts.contact_time > std::numbers::pi) {
+    ts.contact_time = std::numbers::pi / w_roll;
+    ts.stable_limit = 2 / w_roll;
+  }
   ts.dt = c.real("run.dt");
   ts.automatic = ts.dt == 0;
   if (ts.automatic) ts.dt = c.real("run.dt_fraction") * ts.contact_time;
@@ -93,6 +112,8 @@ DemScene build_dem_scene(const Case& c) {
   s.dt = ts.dt;
   s.gravity = c.vec3("run.gravity");
   s.mu = c.real("contact.friction");
+  s.rolling = rolling;
+  s.mu_r = c.real("contact.rolling_friction");
   s.skin = c.real("neighbours.skin") * d_max;
   s.cell_factor = c.real("neighbours.cell_size_factor");
   s.max_overlap_fraction = c.real("run.max_overlap_fraction");
@@ -100,10 +121,9 @@ DemScene build_dem_scene(const Case& c) {
   DemScene scene{dem::System(law, s), ts, c.text("contact.law"), nullptr};
 
   for (std::size_t k = 0; k < c.count("walls"); ++k) scene.system.add_wall(make_wall(c, k));
-  if (extruder) {
-    build_extruder(c, scene);
-    return scene;
-  }
+  if (extruder) build_extruder(c, scene);
+  for (auto& w : scene.system.walls_mut()) w.mu_r = c.real("contact.wall_rolling_friction");
+  if (extruder) return scene;
 
   dem::InsertRequest req;
   req.region = make_region(c);

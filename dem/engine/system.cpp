@@ -9,6 +9,7 @@
 #include "dem/engine/system.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -102,12 +103,43 @@ class ForceKernel {
 
 namespace {
 
-template <class Law>
+// One contact's history: the law's and the rolling model's. Without rolling resistance the second
+// is empty and takes no room (the history arrays are those of the law alone).
+template <class Law, class Roll>
+struct ContactHistory {
+  typename Law::History law;
+  [[no_unique_address]] typename Roll::History roll;
+
+  static constexpr std::size_t n_law = Law::History::fields.size();
+  static constexpr std::size_t n_roll = Roll::History::fields.size();
+  static constexpr std::size_t size = n_law + n_roll;
+  static std::vector<std::string> field_names() {
+    std::vector<std::string> f(Law::History::fields.begin(), Law::History::fields.end());
+    f.insert(f.end(), Roll::History::fields.begin(), Roll::History::fields.end());
+    return f;
+  }
+  std::array<Real, size> save() const {
+    std::array<Real, size> a{};
+    const auto l = law.save();
+    const auto r = roll.save();
+    std::copy(l.begin(), l.end(), a.begin());
+    std::copy(r.begin(), r.end(), a.begin() + n_law);
+    return a;
+  }
+  void load(const Real* a) {
+    law.load(a);
+    roll.load(a + n_law);
+  }
+};
+
+template <class Law, class Roll>
 class KernelFor final : public ForceKernel {
-  using History = typename Law::History;
+  using History = ContactHistory<Law, Roll>;
+  static_assert(Roll::active || sizeof(History) == sizeof(typename Law::History),
+                "without rolling resistance a contact history must be the law's alone");
 
  public:
-  explicit KernelFor(const Law& law) : law_(law), variant_(law) {}
+  KernelFor(const Law& law, const Roll& roll) : law_(law), roll_(roll), variant_(law) {}
   const ContactLaw& law() const override { return variant_; }
 
   void remap(const std::vector<std::int64_t>& pair_from,
@@ -140,7 +172,7 @@ class KernelFor final : public ForceKernel {
                        const std::vector<std::vector<std::uint32_t>>& cand,
                        ContactHistories& out) const override {
     out.law = Law::name;
-    out.fields.assign(History::fields.begin(), History::fields.end());
+    out.fields = History::field_names();
     for (std::size_t i = 0; i < p.size(); ++i)
       for (auto q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
         if (q >= touching_.size() || !touching_[q]) continue;
@@ -167,7 +199,25 @@ class KernelFor final : public ForceKernel {
     if (in.law != Law::name)
       throw std::invalid_argument("restore: contact histories are of law '" + in.law +
                                   "', the system uses '" + Law::name + "'");
-    const std::size_t nf = History::fields.size();
+    // Saved values by field name: the law's must all be there; the rolling model's may be missing
+    // (a state saved without rolling resistance, a pre-fill say, starts its rolling springs at
+    // zero) and saved fields this system does not use are left out.
+    const std::size_t nf = in.fields.size();
+    const auto names = History::field_names();
+    std::array<std::int64_t, History::size> src{};
+    for (std::size_t f = 0; f < names.size(); ++f) {
+      const auto it = std::find(in.fields.begin(), in.fields.end(), names[f]);
+      src[f] = it == in.fields.end() ? -1 : it - in.fields.begin();
+      if (src[f] < 0 && f < History::n_law)
+        throw std::invalid_argument("restore: the saved contact histories lack the field '" +
+                                    names[f] + "' of law '" + Law::name + "'");
+    }
+    auto load = [&](History& h, const std::vector<double>& values, std::size_t k) {
+      std::array<Real, History::size> a{};
+      for (std::size_t f = 0; f < a.size(); ++f)
+        a[f] = src[f] < 0 ? 0.0 : values[k * nf + static_cast<std::size_t>(src[f])];
+      h.load(a.data());
+    };
     auto key = [](ParticleId a, ParticleId b) { return (a << 32) ^ b; };
     std::unordered_map<std::uint64_t, std::size_t> saved;
     for (std::size_t k = 0; k < in.pair_a.size(); ++k) saved[key(in.pair_a[k], in.pair_b[k])] = k;
@@ -178,7 +228,7 @@ class KernelFor final : public ForceKernel {
       for (auto q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
         const auto it = saved.find(key(p.id[i], p.id[list.partner[q]]));
         if (it == saved.end()) continue;
-        pair_hist_[q].load(&in.pair_values[it->second * nf]);
+        load(pair_hist_[q], in.pair_values, it->second);
         touching_[q] = in.pair_touching[it->second];
         ++found;
       }
@@ -195,7 +245,7 @@ class KernelFor final : public ForceKernel {
       for (std::size_t s = 0; s < cand[k].size(); ++s) {
         const auto it = wsaved.find(key(k, p.id[cand[k][s]]));
         if (it == wsaved.end()) continue;
-        wall_hist_[k][s].load(&in.wall_values[it->second * nf]);
+        load(wall_hist_[k][s], in.wall_values, it->second);
         wall_patch_[k][s] = in.wall_patch[it->second];
       }
     }
@@ -214,6 +264,7 @@ class KernelFor final : public ForceKernel {
     const Vec3* w = p.w.data();
     const Real* rad = p.radius.data();
     const Real* mass = p.mass.data();
+    [[maybe_unused]] const Real* inv_inertia = p.inv_inertia.data();
     Vec3* f = p.f.data();
     Vec3* tq = p.tq.data();
     const std::uint32_t* rs = list.row_start.data();
@@ -223,6 +274,7 @@ class KernelFor final : public ForceKernel {
     const Real dt = s.dt;
     const Vec3 g = s.gravity;
     const Real mu = s.mu;
+    [[maybe_unused]] const Real mu_r = s.mu_r;
     const Real period = s.period;
     const Real half_period = 0.5 * period;
     std::uint64_t contacts = 0;
@@ -290,12 +342,24 @@ class KernelFor final : public ForceKernel {
           if constexpr (Law::uses_mass) c.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
           c.v_rel = v[j] - v[i] - (ri * w[i] + pjr.r * w[j]).cross(c.n);
           c.mu = mu;
-          const ContactResult r = law_.evaluate(c, hist[q], dt);
+          const ContactResult r = law_.evaluate(c, hist[q].law, dt);
           const Vec3 arm = c.n.cross(r.tangential);  // torque on i = R_i arm, on j = R_j arm
           fi += r.force;
           ti += ri * arm;
           bf[j] -= r.force;
           bt[j] += pjr.r * arm;
+          if constexpr (Roll::active) {  // a couple: +M on i, -M on j
+            RollingState rs;
+            rs.n = c.n;
+            rs.w_rel = w[i] - w[j];
+            rs.r_eff = ri * pjr.r / (ri + pjr.r);
+            rs.normal = r.normal;
+            rs.mu_r = mu_r;
+            rs.inertia = 1 / (inv_inertia[i] + inv_inertia[j]);
+            const Vec3 m = roll_.torque(rs, hist[q].roll, dt);
+            ti += m;
+            bt[j] -= m;
+          }
           contacts += r.normal > 0;
           max_frac = std::max(max_frac, c.overlap / (2 * std::min(ri, pjr.r)));
           if (record) [[unlikely]] {
@@ -402,11 +466,23 @@ class KernelFor final : public ForceKernel {
       c.m_eff = p.mass[i];
       c.v_rel = wall.motion.surface_velocity(at) - p.v[i] - ri * p.w[i].cross(c.n);
       c.mu = wall.mu;
-      const ContactResult r = law_.evaluate(c, hist[s], dt);
+      const ContactResult r = law_.evaluate(c, hist[s].law, dt);
       p.f[i] += r.force;
       p.tq[i] += ri * c.n.cross(r.tangential);
       sf[s] = -r.force;
       sm[s] = (at - wall.motion.origin).cross(-r.force);
+      if constexpr (Roll::active) {  // a couple: +M on the particle, -M on the wall
+        RollingState rs;
+        rs.n = c.n;
+        rs.w_rel = p.w[i] - wall.motion.omega * wall.motion.axis;  // the wall spins about its axis
+        rs.r_eff = ri;
+        rs.normal = r.normal;
+        rs.mu_r = wall.mu_r;
+        rs.inertia = 1 / p.inv_inertia[i];
+        const Vec3 m = roll_.torque(rs, hist[s].roll, dt);
+        p.tq[i] += m;
+        sm[s] -= m;
+      }
       contacts += r.normal > 0;
       frac = std::max(frac, overlap / (2 * ri));
     }
@@ -430,6 +506,7 @@ class KernelFor final : public ForceKernel {
   }
 
   Law law_;
+  [[no_unique_address]] Roll roll_;
   ContactLaw variant_;
   std::vector<History> pair_hist_;
   std::vector<std::uint8_t> touching_;  // pair overlapped at the last evaluation
@@ -448,10 +525,11 @@ class KernelFor final : public ForceKernel {
 
 System::System(ContactLaw law, SystemSettings settings) : s_(settings) {
   kernel_ = std::visit(
-      [](const auto& l) -> std::unique_ptr<ForceKernel> {
-        return std::make_unique<KernelFor<std::decay_t<decltype(l)>>>(l);
+      [](const auto& l, const auto& roll) -> std::unique_ptr<ForceKernel> {
+        return std::make_unique<
+            KernelFor<std::decay_t<decltype(l)>, std::decay_t<decltype(roll)>>>(l, roll);
       },
-      law);
+      law, s_.rolling);
   if (!(s_.dt > 0)) throw std::invalid_argument("System: dt must be > 0");
   if (!(s_.skin > 0)) throw std::invalid_argument("System: skin must be > 0");
 }

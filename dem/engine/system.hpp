@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dem/contact/contact_law.hpp"
+#include "dem/contact/rolling_resistance.hpp"
 #include "dem/core/particles.hpp"
 #include "dem/engine/contact_record.hpp"
 #include "dem/engine/system_state.hpp"
@@ -24,6 +25,11 @@ struct SystemSettings {
   Real dt = 1e-5;                     // time step [s]
   Vec3 gravity{0, 0, -9.81};          // [m/s^2]
   Real mu = 0.29;                     // particle-particle friction coefficient
+  // Rolling resistance (dem/contact/rolling_resistance.hpp): the model, and the particle-particle
+  // rolling friction coefficient (a wall's is Wall::mu_r). NoRolling compiles the force loop
+  // without any rolling code.
+  RollingModel rolling = NoRolling{};
+  Real mu_r = 0;
   Real skin = 0.9e-3;                 // Verlet skin [m]
   Real cell_factor = 1.0;             // cell edge / (2 max R + skin), >= 1
   bool sort_on_rebuild = true;        // reorder particles by cell at each rebuild (locality)

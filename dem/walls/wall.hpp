@@ -74,6 +74,7 @@ struct Wall {
   WallMotion motion;
   Vec3 reaction_force = Vec3::Zero();   // force the particles exert on the wall, last step [N]
   Vec3 reaction_torque = Vec3::Zero();  // its moment about motion.origin [N m]
+  Real mu_r = 0;  // particle-wall rolling friction coefficient (SystemSettings::rolling)
 };
 
 // Signed gap from lab point p to the wall at its current angle: > 0 on the open side [m].
