@@ -20,6 +20,7 @@
 #include "coupling/coupled_run.hpp"
 #include "coupling/dem_scene.hpp"
 #include "coupling/extruder_scene.hpp"
+#include "coupling/feed_limit.hpp"
 #include "coupling/feed_section.hpp"
 #include "coupling/measurements.hpp"
 #include "coupling/plot_command.hpp"
@@ -27,6 +28,7 @@
 #include "coupling/output/output_dir.hpp"
 #include "coupling/output/summary.hpp"
 #include "coupling/plug_command.hpp"
+#include "coupling/poured_bed_summary.hpp"
 #include "coupling/version.hpp"
 #include "plug/errors.hpp"
 
@@ -309,11 +311,14 @@ int run_case(const Case& c, const RunOptions& opt) {
     if (!span.started_from.empty()) s.set("started_from", span.started_from);
     s.set("checkpoint_write_seconds", checkpoints.seconds_writing());
     if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
+    if (!scene.extruder) report_poured_bed(sys, s);  // a pour: bulk density, surface slope
     const bool files = !c.flag("output.summary_only");
     if (!dem_runs.empty() && files)
       for (auto& tb : coupling_tables(dem_runs.back().outcome.transition, plug, history))
         scene.measurements->add_table(std::move(tb));
     if (files) scene.measurements->finish(sys, scene.extruder.get(), s, out.staging());
+    if (files && scene.extruder)  // intake-, screw- or feed-limited (docs/summary.md)
+      report_feed_limit(c, sys, *scene.extruder, scene.measurements->along(), s);
     if (coupling) report_coupling(c, *coupling, dem_runs, history, plug, converged, coupling_error, s);
     if (!dem_runs.empty()) {
       const auto& t = dem_runs.back().outcome.transition;
