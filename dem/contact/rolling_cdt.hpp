@@ -10,7 +10,8 @@
 // contacts is slowed monotonically, never reversed, so nothing chatters. The price is a creep: a
 // load that the cap would hold makes the contact roll at the speed where kappa I_r |w_r| / dt
 // balances it (on an incline below tan theta = mu_r, v = 2.5 g sin(theta) dt / kappa for a solid
-// sphere: 0.3 mm/s at the pellets' step). Use the spring model (epsd) where a bed must stand still.
+// sphere: 0.8 mm/s at the pour's step of 2.1e-5 s and tan theta = 0.15). Use the spring model
+// (epsd) where a bed must stand still.
 #pragma once
 #include <algorithm>
 #include <array>
