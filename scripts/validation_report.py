@@ -548,6 +548,10 @@ def main():
       "depth, unlike the seed's Fig 11; the seed does not state its frame or its averaging, and this is "
       "open.")
     P("")
+    P('## Rolling resistance and the pour')
+    P('')
+    P("Rolling resistance (`contact.rolling_friction`, `contact.wall_rolling_friction`, docs/contact-laws.md) is off in every run above (mu_r = 0: the seed's spheres roll freely). Its measured effect on `cases/pour.toml` (epsd, the same mu_r on pellets and walls): the poured bulk density falls from 549.2 kg/m³ (mu_r 0) to 546.0 (0.1) and 538.0 (0.3), -2 %; the core packing from 0.623 to 0.611 and 0.610. The table and the calibration procedure are in docs/contact-laws.md; mu_r is a pellet property to be measured with a pour or a heap, never fitted to an extruder's output. Its effect on the Table 3 output is not measured yet.")
+    P('')
     P("## What the paper does not give: our choices")
     P("")
     P("| item | ours | where | sensitivity |")

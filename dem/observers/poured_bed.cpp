@@ -97,8 +97,9 @@ std::optional<PouredBed> measure_poured_bed(const System& sys) {
   }
 
   // Core packing: pellets with their centre at least 3 d from the wall, the floor and the surface.
+  // (0 when the bed is too shallow for a core two diameters deep: too few pellets to count.)
   const Real clear = 3 * d_mean, rc = R - clear, z0 = clear, z1 = bed.surface_height - clear;
-  if (rc > 0 && z1 > z0) {
+  if (rc > 0 && z1 - z0 >= 2 * d_mean) {
     Real v = 0;
     for (std::size_t k = 0; k < p.size(); ++k) {
       const Real h = up.dot(p.x[k] - base);
