@@ -35,6 +35,8 @@ struct SettleScene {
   Real d = 3e-3, rho = 945, k = 375, e = 0.5, mu = 0.29, dt = 1e-5, skinfac = 0.3;
   Real rcyl = 0.0254, hins = 0.8;
   Real period = 0;  // periodic length along x (screw scene)
+  Real mu_r = 0;    // rolling friction, pairs and walls (0: no rolling resistance compiled in)
+  std::string rolling = "epsd";
   std::uint64_t seed = 32452843;
 };
 
@@ -50,11 +52,16 @@ dem::System make_system(const SettleScene& sc, bool settle_walls) {
   s.mu = sc.mu;
   s.skin = sc.skinfac * sc.d;
   s.period = sc.period;
+  if (sc.mu_r > 0) {
+    s.rolling = dem::find_rolling(sc.rolling)->make(dem::RollingInputs{sc.k});
+    s.mu_r = sc.mu_r;
+  }
   dem::System sys(entry->make(in), s);
   if (!settle_walls) return sys;
   sys.add_wall({"floor", dem::Plane{Vec3::Zero(), Vec3::UnitZ()}, sc.mu, {}, {}, {}});
   sys.add_wall({"cylinder", dem::CylinderInside{Vec3::Zero(), Vec3::UnitZ(), sc.rcyl}, sc.mu, {},
                 {}, {}});
+  for (auto& w : sys.walls_mut()) w.mu_r = sc.mu_r;
   return sys;
 }
 
@@ -110,6 +117,7 @@ void add_screw(dem::System& sys, const SettleScene& sc, double rpm, double lead,
   dem::BarrelParams bp;
   bp.radius = rb;
   sys.add_wall({"barrel", dem::Barrel(bp), sc.mu, {}, {}, {}});
+  for (auto& w : sys.walls_mut()) w.mu_r = sc.mu_r;
 }
 
 }  // namespace
@@ -131,6 +139,10 @@ int run_bench_command(const std::vector<std::string>& args) {
   app.add_option("--law", sc.law, "linear | walton_braun")
       ->check(CLI::IsMember({"linear", "walton_braun"}));
   app.add_option("--steps", steps, "timed steps");
+  app.add_option("--rolling-friction", sc.mu_r, "rolling friction mu_r, pairs and walls (0: none)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--rolling-model", sc.rolling, "epsd | cdt")
+      ->check(CLI::IsMember({"epsd", "cdt"}));
   app.add_option("--warm", warm, "untimed steps before timing");
   app.add_option("--threads", threads, "OpenMP threads");
   app.add_option("--particles", sc.n, "particles (fall)");
