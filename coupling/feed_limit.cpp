@@ -45,8 +45,8 @@ void report_feed_limit(const Case& c, const dem::System& sys, const ExtruderScen
   const double slow = std::sqrt(sys.settings().gravity.norm() * f.diameter);
   for (std::size_t k = 0; k < p.size(); ++k) {
     const auto& x = p.x[k];
-    if (x.z() > ex.barrel_radius && std::abs(x.x() - xh) <= half && std::abs(x.y()) <= 0.5 * width &&
-        p.v[k].norm() < slow)
+    if (x.z() > ex.barrel_radius && std::abs(x.x() - xh) <= half &&
+        std::abs(x.y()) <= 0.5 * width && p.v[k].norm() < slow)
       vstand += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[k], 3);
   }
   f.head_height = vstand / (0.55 * 2 * half * width);
@@ -59,14 +59,15 @@ void report_feed_limit(const Case& c, const dem::System& sys, const ExtruderScen
   b.set("full_channel_packing", kFullChannelPacking);
   b.set("standing_head_m", f.head_height);
   b.set("feed_backlog", f.backlog);
-  b.set("about",
-        verdict == "screw"    ? "screw-limited: the channel under the hopper is full and pellets wait "
-                                "above it; the screw's conveying set the output"
-        : verdict == "intake" ? "intake-limited: pellets wait in the hopper (standing head >= one "
-                                "diameter, or a feed backlog) but the channel under it is not full; "
-                                "the intake set the output"
-                              : "feed-limited: every pellet due was placed and none stand in the "
-                                "hopper; the feed rate set the output");
+  b.set("about", verdict == "screw"
+                     ? "screw-limited: the channel under the hopper is full and pellets wait "
+                       "above it; the screw's conveying set the output"
+                 : verdict == "intake"
+                     ? "intake-limited: pellets wait in the hopper (standing head >= one "
+                       "diameter, or a feed backlog) but the channel under it is not full; "
+                       "the intake set the output"
+                     : "feed-limited: every pellet due was placed and none stand in the "
+                       "hopper; the feed rate set the output");
   s.set("feed_limit", b);
 }
 

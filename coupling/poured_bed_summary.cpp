@@ -15,11 +15,12 @@ void report_poured_bed(const dem::System& sys, Summary& s) {
   b.set("packing_fraction", bed->packing_fraction);
   b.set("core_packing_fraction", bed->core_packing);
   b.set("surface_angle_deg", bed->surface_angle_deg);
-  b.set("about", "pellets in the vertical cylinder on the floor; surface = mean over rings one "
-                 "diameter wide of the highest pellet tops per sector; bulk density = their mass / "
-                 "(pi R^2 surface height); core packing 3 d clear of wall, floor and surface; "
-                 "surface angle = least-squares slope of ring height against radius (> 0 a heap; "
-                 "an evenly rained bed is level)");
+  b.set("about",
+        "pellets in the vertical cylinder on the floor; surface = mean over rings one "
+        "diameter wide of the highest pellet tops per sector; bulk density = their mass / "
+        "(pi R^2 surface height); core packing 3 d clear of wall, floor and surface; "
+        "surface angle = least-squares slope of ring height against radius (> 0 a heap; "
+        "an evenly rained bed is level)");
   s.set("bed", b);
 }
 

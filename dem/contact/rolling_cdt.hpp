@@ -5,10 +5,10 @@
 //
 // Regularisation used here: below the rolling speed w_0 = mu_r R_r F_n dt / (kappa I_r) the torque
 // falls linearly to zero, M = -min(mu_r R_r F_n, kappa I_r |w_r| / dt) w_r / |w_r|, with I_r the
-// reduced moment of inertia of the pair (I_i on a wall) and kappa = 0.1. In the linear part one step
-// takes away at most kappa of a contact's relative rolling: a pellet with up to 1 / kappa = 10 such
-// contacts is slowed monotonically, never reversed, so nothing chatters. The price is a creep: a
-// load that the cap would hold makes the contact roll at the speed where kappa I_r |w_r| / dt
+// reduced moment of inertia of the pair (I_i on a wall) and kappa = 0.1. In the linear part one
+// step takes away at most kappa of a contact's relative rolling: a pellet with up to 1 / kappa = 10
+// such contacts is slowed monotonically, never reversed, so nothing chatters. The price is a creep:
+// a load that the cap would hold makes the contact roll at the speed where kappa I_r |w_r| / dt
 // balances it (on an incline below tan theta = mu_r, v = 2.5 g sin(theta) dt / kappa for a solid
 // sphere: 0.8 mm/s at the pour's step of 2.1e-5 s and tan theta = 0.15). Use the spring model
 // (epsd) where a bed must stand still.

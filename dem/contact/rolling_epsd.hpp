@@ -9,10 +9,10 @@
 // 1998). Why it is safe for the time step: the fastest rolling oscillation is a sphere of mass m on
 // a wall rotating about its centre (I = 0.4 m R^2), omega_r^2 = k_r / I = 5.625 mu_r^2 k_n / m, so
 // omega_r / omega_n = 2.37 mu_r against the normal spring k_n on the same sphere: below the normal
-// frequency for mu_r < 0.42, and the time step (a small fraction of the stiff contact time) resolves
-// it for any mu_r <= 1 (rolling_frequency() reports it to the step check). The rolling angle at
-// full mobilisation is M_m / k_r = F_n / (2.25 k_n mu_r R_r): the overlap over 2.25 mu_r R_r for a
-// linear spring, a fraction of a degree for pellets.
+// frequency for mu_r < 0.42, and the time step (a small fraction of the stiff contact time)
+// resolves it for any mu_r <= 1 (rolling_frequency() reports it to the step check). The rolling
+// angle at full mobilisation is M_m / k_r = F_n / (2.25 k_n mu_r R_r): the overlap over 2.25 mu_r
+// R_r for a linear spring, a fraction of a degree for pellets.
 //
 // Energy: the spring stores |M|^2 / (2 k_r) with k_r fixed per contact (k_n is the law's loading
 // stiffness, constant), so winding and unwinding return what they took; the cap and the projection
@@ -28,8 +28,8 @@ namespace fz::dem {
 
 struct RollingEpsd {
   struct Params {
-    Real k_n = 375;       // normal (loading) stiffness of the contact law [N/m]
-    Real factor = 2.25;   // k_r / (k_n mu_r^2 R_r^2), Ai et al. 2011
+    Real k_n = 375;      // normal (loading) stiffness of the contact law [N/m]
+    Real factor = 2.25;  // k_r / (k_n mu_r^2 R_r^2), Ai et al. 2011
   };
   struct History {
     Vec3 m = Vec3::Zero();  // rolling spring torque on i [N m]

@@ -7,12 +7,12 @@
 namespace fz::dem {
 
 struct RollingState {
-  Vec3 n;          // unit normal from i towards the other body
-  Vec3 w_rel;      // angular velocity of i minus that of the other body (a wall's: its spin) [rad/s]
-  Real r_eff;      // rolling radius R_i R_j / (R_i + R_j), or R_i on a wall [m]
-  Real normal;     // normal force magnitude from the contact law [N], >= 0
-  Real mu_r;       // rolling friction coefficient of this pair of surfaces (dimensionless)
-  Real inertia;    // reduced moment of inertia I_i I_j / (I_i + I_j), or I_i on a wall [kg m^2]
+  Vec3 n;        // unit normal from i towards the other body
+  Vec3 w_rel;    // angular velocity of i minus that of the other body (a wall's: its spin) [rad/s]
+  Real r_eff;    // rolling radius R_i R_j / (R_i + R_j), or R_i on a wall [m]
+  Real normal;   // normal force magnitude from the contact law [N], >= 0
+  Real mu_r;     // rolling friction coefficient of this pair of surfaces (dimensionless)
+  Real inertia;  // reduced moment of inertia I_i I_j / (I_i + I_j), or I_i on a wall [kg m^2]
 };
 
 // The rolling part of w_rel: its component in the tangent plane. The twist about n is not rolling

@@ -42,7 +42,8 @@ std::optional<PouredBed> measure_poured_bed(const System& sys) {
   std::vector<int> sectors(rings);
   std::vector<std::size_t> first(rings + 1, 0);
   for (int r = 0; r < rings; ++r) {
-    sectors[r] = std::max(1, static_cast<int>(2 * std::numbers::pi * (r + 0.5) * dr / (2 * d_mean)));
+    sectors[r] =
+        std::max(1, static_cast<int>(2 * std::numbers::pi * (r + 0.5) * dr / (2 * d_mean)));
     first[r + 1] = first[r] + sectors[r];
   }
   std::vector<Real> top(first[rings], -1);
@@ -61,8 +62,8 @@ std::optional<PouredBed> measure_poured_bed(const System& sys) {
     // Angle about the axis from any fixed pair of directions perpendicular to `up`.
     const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
     const Real phi = std::atan2(rv.dot(e2), rv.dot(e1)) + std::numbers::pi;  // [0, 2 pi]
-    const int s = std::min(sectors[ring] - 1,
-                           static_cast<int>(phi / (2 * std::numbers::pi) * sectors[ring]));
+    const int s =
+        std::min(sectors[ring] - 1, static_cast<int>(phi / (2 * std::numbers::pi) * sectors[ring]));
     Real& t = top[first[ring] + s];
     t = std::max(t, h + p.radius[k]);
   }

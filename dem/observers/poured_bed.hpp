@@ -14,9 +14,9 @@ struct PouredBed {
   Real surface_height = 0;    // mean height of the surface above the floor [m]
   Real bulk_density = 0;      // mass of the bed / (pi R^2 surface_height) [kg/m^3]
   Real packing_fraction = 0;  // solid volume / (pi R^2 surface_height)
-  Real core_packing = 0;      // solid fraction 3 d clear of wall, floor and surface (0: too shallow)
-  Real surface_angle_deg = 0; // slope of the surface from the axis to the wall, > 0 for a heap
-  std::size_t pellets = 0;    // pellets in the bed
+  Real core_packing = 0;  // solid fraction 3 d clear of wall, floor and surface (0: too shallow)
+  Real surface_angle_deg = 0;  // slope of the surface from the axis to the wall, > 0 for a heap
+  std::size_t pellets = 0;     // pellets in the bed
 };
 
 // The bed inside the first wall of `sys` that is a cylinder_inside with its axis along gravity,

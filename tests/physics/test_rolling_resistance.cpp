@@ -17,9 +17,9 @@
 // hold it: it creeps at the speed where its linear part balances the load,
 // v = 2.5 g sin(theta) dt / kappa (rolling_cdt.hpp).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
-#include <omp.h>
 
 #include "collision_helpers.hpp"
 #include "dem/core/random.hpp"
@@ -98,8 +98,8 @@ TEST(Rolling, SpringHoldsTheSphereBelowThreshold) {
     reach = std::max(reach, std::abs(sys.particles().x[0].x() - x0));
     if (sys.time() < 0.2) x_late = sys.particles().x[0].x();
   }
-  EXPECT_LT(reach, 1.1 * bound);   // 1.6 um; free rolling covers 13 cm in the same 0.3 s
-  EXPECT_GT(reach, 0.5 * bound);   // it did roll into the spring (the bound is not vacuous)
+  EXPECT_LT(reach, 1.1 * bound);  // 1.6 um; free rolling covers 13 cm in the same 0.3 s
+  EXPECT_GT(reach, 0.5 * bound);  // it did roll into the spring (the bound is not vacuous)
   EXPECT_LT(std::abs(sys.particles().x[0].x() - x_late), 2 * kRadius * phi_m);  // no drift
 }
 
@@ -143,8 +143,8 @@ TEST_P(Rolling, FreeRollingSphereEnergyNeverRisesAndStopsAtTheAnalyticDistance) 
   auto energy = [&] {
     const auto& p = sys.particles();
     const auto st = sys.save_state();
-    Real e = 0.5 * m * p.v[0].squaredNorm() + 0.5 * inertia * p.w[0].squaredNorm() +
-             m * kG * p.x[0].z();
+    Real e =
+        0.5 * m * p.v[0].squaredNorm() + 0.5 * inertia * p.w[0].squaredNorm() + m * kG * p.x[0].z();
     const Real overlap = kRadius - p.x[0].z();
     if (overlap > 0) e += 0.5 * kStiffness * overlap * overlap;
     const auto& f = st.contacts.fields;

@@ -18,8 +18,8 @@ const std::string kPour = std::string(FZ_SOURCE_DIR) + "/cases/pour.toml";
 TEST(RollingKeys, OffByDefaultOnWithACoefficient) {
   const auto off = build_dem_scene(Case::load(kPour));
   EXPECT_TRUE(std::holds_alternative<dem::NoRolling>(off.system.settings().rolling));
-  const auto on = build_dem_scene(Case::load(
-      kPour, {"contact.rolling_friction=0.2", "contact.wall_rolling_friction=0.1"}));
+  const auto on = build_dem_scene(
+      Case::load(kPour, {"contact.rolling_friction=0.2", "contact.wall_rolling_friction=0.1"}));
   EXPECT_TRUE(std::holds_alternative<dem::RollingEpsd>(on.system.settings().rolling));
   EXPECT_EQ(on.system.settings().mu_r, 0.2);
   for (const auto& w : on.system.walls()) EXPECT_EQ(w.mu_r, 0.1) << w.name;
@@ -46,7 +46,8 @@ TEST(RollingKeys, OutOfRangeIsRefusedByKey) {
     Case::load(kPour, {"contact.rolling_friction=1.5"});
     FAIL() << "accepted mu_r = 1.5";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("contact.rolling_friction"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("contact.rolling_friction"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(Case::load(kPour, {"contact.rolling_model=spring"}), InputError);
 }
