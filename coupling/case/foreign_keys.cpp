@@ -30,6 +30,9 @@ constexpr std::array kForeign = {
     ForeignKey{"coefficientfriction frictioncoefficient staticfriction slidingfriction",
                "give the Coulomb coefficient per pair: contact.friction (pellet-pellet), "
                "barrel.friction, screw.friction, hopper.friction, walls[].friction"},
+    ForeignKey{"coefficientrollingfriction rollingfrictioncoefficient rollingresistance",
+               "give contact.rolling_friction (pellet-pellet) and contact.wall_rolling_friction "
+               "(pellet-wall), with contact.rolling_model (docs/contact-laws.md)"},
     ForeignKey{"timestep",
                "give run.dt [s] (0 = automatic, run.dt_fraction of the contact duration)"},
 };

@@ -243,7 +243,9 @@ TEST(CaseFuzz, EveryMutantIsAcceptedOrRefusedNamingAKeyAndCheckAgreesWithRun) {
       const Verdict run = judge_run(file, m.sets, tmp.path() / "out");
       EXPECT_EQ(run.code, check.code) << "case " << i << " (" << m.label << "): check says "
                                       << check.message << "; run says " << run.message;
-      if (run.code == 2 && check.code == 2) EXPECT_EQ(run.message, check.message) << m.label;
+      if (run.code == 2 && check.code == 2) {
+        EXPECT_EQ(run.message, check.message) << m.label;
+      }
       std::error_code ec;
       fs::remove_all(tmp.path() / "out", ec);
       fs::remove_all(tmp.path() / "out.partial", ec);

@@ -137,8 +137,11 @@ void expect_same_summary(const nlohmann::json& a, const nlohmann::json& b) {
     ASSERT_TRUE(b.contains(it.key())) << it.key();
     EXPECT_EQ(it.value(), b[it.key()]) << it.key();
   }
-  for (auto it = b.begin(); it != b.end(); ++it)
-    if (!timing_key(it.key())) EXPECT_TRUE(a.contains(it.key())) << it.key();
+  for (auto it = b.begin(); it != b.end(); ++it) {
+    if (!timing_key(it.key())) {
+      EXPECT_TRUE(a.contains(it.key())) << it.key();
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -82,9 +82,11 @@ TEST(OutputDir, ForceReplacesOnlyAtCommit) {
   out.commit();
   EXPECT_EQ(slurp(dir / "new.txt"), "new");
   EXPECT_FALSE(fs::exists(dir / "old.txt"));
-  for (const auto& e : fs::directory_iterator(tmp.path()))  // nothing moved aside is left over
-    if (e.path().filename() != "out.lock")                   // (the lock: held until `out` goes)
+  for (const auto& e : fs::directory_iterator(tmp.path())) {  // nothing moved aside is left over
+    if (e.path().filename() != "out.lock") {                   // (the lock: held until `out` goes)
       EXPECT_EQ(e.path().filename(), "out") << e.path();
+    }
+  }
 }
 
 TEST(OutputDir, FailedRunKeepsOldResultsAndPartialOnes) {

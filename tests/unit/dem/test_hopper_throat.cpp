@@ -44,7 +44,9 @@ TEST(HopperThroat, AgainstBruteForce) {
       ++n_closed;
       const auto b = barrel.closest(p);
       ASSERT_FALSE(sp.is_none() && b.is_none()) << p.transpose();
-      if (!sp.is_none() && !b.is_none()) ASSERT_NEAR(sp.gap, b.gap, 1e-12) << p.transpose();
+      if (!sp.is_none() && !b.is_none()) {
+        ASSERT_NEAR(sp.gap, b.gap, 1e-12) << p.transpose();
+      }
       if (sp.is_none()) continue;
     }
     n_above += p.z() > zt;
