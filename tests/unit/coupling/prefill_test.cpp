@@ -115,9 +115,11 @@ TEST(Prefill, ABedNotSettledByTheEndExitsOneAndKeepsNoPrefillFile) {
       << r.err;
   EXPECT_NE(r.err.find("raise run.duration or prefill.settle_kinetic_energy"), std::string::npos)
       << r.err;
-  const json s = json::parse(slurp(tmp.path() / "pre" / "summary.json"));  // results written
+  // A failed run commits nothing: its results stay in DIR.partial/, and DIR is not made.
+  EXPECT_FALSE(fs::exists(tmp.path() / "pre"));
+  const json s = json::parse(slurp(tmp.path() / "pre.partial" / "summary.json"));
   EXPECT_FALSE(s["prefill"]["settled"].get<bool>());
-  EXPECT_FALSE(fs::exists(tmp.path() / "pre" / "prefill.h5"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "pre.partial" / "prefill.h5"));
   EXPECT_FALSE(s.contains("prefill_checkpoint"));
 }
 
