@@ -11,6 +11,7 @@
 #include "coupling/output/result_block.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -178,6 +179,8 @@ int run_case(const Case& c, const RunOptions& opt) {
     if (!span.restored.empty())
       fmt::print("  from {}: t = {:.6g} s, step {}\n", span.restored.string(), sys.time(),
                  sys.steps());
+    // The header before the progress lines (stderr, unbuffered) also when stdout is a pipe.
+    std::fflush(stdout);
     double ke_max = span.ke_max;
     const std::uint64_t particle_steps_before = sys.stats().particle_steps;
     // Steps the system to `end` with progress lines every steps_per_line from `from`; periodic
