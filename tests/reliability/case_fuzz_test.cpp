@@ -29,12 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
+using test::slurp;
 
 // The base cases the mutations start from: every section of the schema is in at least one.
 struct Base {

@@ -33,30 +33,12 @@ using namespace std::chrono_literals;
 const fs::path kExe = fs::path(FZ_BINARY_DIR) / "feedzone";
 const fs::path kDemo = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
+using test::slurp;
+using Result = test::ProgramResult;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-// feedzone ARGS in tmp, waited for.
+// feedzone ARGS in tmp, waited for, on one thread.
 Result feedzone(const TempDir& tmp, const std::string& args) {
-  const auto out = tmp.path() / "stdout", err = tmp.path() / "stderr";
-  const std::string cmd = "cd '" + tmp.path().string() + "' && OMP_NUM_THREADS=1 '" +
-                          kExe.string() + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return test::run_feedzone_with_env(tmp, args, "OMP_NUM_THREADS=1 ");
 }
 
 // feedzone ARGS started in the background, in tmp; stdout/stderr into NAME.out/NAME.err.
@@ -110,18 +92,9 @@ nlohmann::json summary(const fs::path& dir) {
 // 300 pellets thrown into a box of five walls, dt 1e-5 s: a run of `duration` seconds is
 // duration * 1e5 steps (about 1e5 steps per 5-10 s of wall time on one thread).
 std::string box_case(double duration, double checkpoint_interval) {
-  return fmt::format(
-      "[run]\nduration = {}\ndt = 1e-5\nseed = 7\nprogress_interval = 0.002\n"
-      "[output]\ncheckpoint_interval = {}\nplots = false\n"
-      "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\nvelocity = [0.1, 0, -0.6]\n"
-      "[insert]\nlo = [0.0015, 0.0015, 0.0015]\nhi = [0.0285, 0.0285, 0.03]\n"
-      "[contact]\nlaw = \"walton_braun\"\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [1, 0, 0]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0.03, 0, 0]\nnormal = [-1, 0, 0]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0.03, 0]\nnormal = [0, -1, 0]\n",
-      duration, checkpoint_interval);
+  return test::thrown_box_case_with(
+      duration, "progress_interval = 0.002\n",
+      fmt::format("checkpoint_interval = {}\nplots = false\n", checkpoint_interval));
 }
 
 // The summary keys that depend on the machine's speed, not on the run.

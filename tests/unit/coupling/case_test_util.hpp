@@ -1,6 +1,7 @@
 // Helpers for the coupling unit tests: a fresh temporary folder per test, and a small valid case
 // file whose line numbers the tests rely on.
 #pragma once
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -118,35 +119,40 @@ inline std::string slurp(const std::filesystem::path& p) {
   return buf.str();
 }
 
-// The built feedzone program run in `tmp` with `args` (a shell command line's arguments): its
-// exit code, stdout and stderr. The coupling test target depends on feedzone, so a missing
-// binary is a failure.
+// The built feedzone program run in `tmp` with `args` (a shell command line's arguments), after
+// the shell assignments `env` (e.g. "OMP_NUM_THREADS=1 "): its exit code (128 + the signal for a
+// process a signal ended), stdout and stderr. The test targets that use it depend on feedzone, so
+// a missing binary is a failure.
 struct ProgramResult {
   int code = -1;
   std::string out, err;
 };
 
-inline ProgramResult run_feedzone(const TempDir& tmp, const std::string& args) {
+inline ProgramResult run_feedzone_with_env(const TempDir& tmp, const std::string& args,
+                                           const std::string& env) {
   const std::filesystem::path exe = std::filesystem::path(FZ_BINARY_DIR) / "feedzone";
   EXPECT_TRUE(std::filesystem::exists(exe)) << exe << " missing: the test target depends on it";
   const auto out = tmp.path() / "stdout", err = tmp.path() / "stderr";
-  const std::string cmd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' " + args +
-                          " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = "cd '" + tmp.path().string() + "' && " + env + "'" + exe.string() + "' " +
+                          args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   ProgramResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
 }
+inline ProgramResult run_feedzone(const TempDir& tmp, const std::string& args) {
+  return run_feedzone_with_env(tmp, args, "");
+}
 
 // 300 pellets (3 mm, Walton–Braun, seed 7) thrown down into a box of five plane walls, 1e-5 s
-// steps: in contact with each other and with the floor and side walls within 1,500 steps. Only
-// summary.json and checkpoint.h5 are written (no results.h5, no figures).
-inline std::string thrown_box_case(double duration, double checkpoint_interval = 0) {
-  return "[run]\nduration = " + std::to_string(duration) + "\ndt = 1e-5\nseed = 7\n"
-         "[output]\nsummary_only = true\ncheckpoint_interval = " +
-         std::to_string(checkpoint_interval) + "\n"
+// steps: in contact with each other and with the floor and side walls within 1,500 steps.
+// run_extra: more [run] lines; output: the [output] table's lines.
+inline std::string thrown_box_case_with(double duration, const std::string& run_extra,
+                                        const std::string& output) {
+  return "[run]\nduration = " + fmt::format("{}", duration) + "\ndt = 1e-5\nseed = 7\n" +
+         run_extra + "[output]\n" + output +
          "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\nvelocity = [0.1, 0, -0.6]\n"
          "[insert]\nlo = [0.0015, 0.0015, 0.0015]\nhi = [0.0285, 0.0285, 0.03]\n"
          "[contact]\nlaw = \"walton_braun\"\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
@@ -155,6 +161,12 @@ inline std::string thrown_box_case(double duration, double checkpoint_interval =
          "[[walls]]\ntype = \"plane\"\npoint = [0.03, 0, 0]\nnormal = [-1, 0, 0]\n"
          "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
          "[[walls]]\ntype = \"plane\"\npoint = [0, 0.03, 0]\nnormal = [0, -1, 0]\n";
+}
+
+// The thrown box writing only summary.json and checkpoint.h5 (no results.h5, no figures).
+inline std::string thrown_box_case(double duration, double checkpoint_interval = 0) {
+  return thrown_box_case_with(
+      duration, "", "summary_only = true\ncheckpoint_interval = " + std::to_string(checkpoint_interval) + "\n");
 }
 
 }  // namespace fz::coupling::test

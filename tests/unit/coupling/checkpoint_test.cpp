@@ -28,18 +28,8 @@ using test::TempDir;
 // 300 pellets thrown down into a box: in contact with each other and with the floor and the
 // side walls well before t = 0.02 s (2000 steps of 1e-5 s).
 std::string box_case(double duration, double checkpoint_interval) {
-  return fmt::format(
-      "[run]\nduration = {}\ndt = 1e-5\nseed = 7\n"
-      "[output]\ncheckpoint_interval = {}\n"
-      "[particles]\ncount = 300\ndiameter = 0.003\ndensity = 945\nvelocity = [0.1, 0, -0.6]\n"
-      "[insert]\nlo = [0.0015, 0.0015, 0.0015]\nhi = [0.0285, 0.0285, 0.03]\n"
-      "[contact]\nlaw = \"walton_braun\"\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [1, 0, 0]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0.03, 0, 0]\nnormal = [-1, 0, 0]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\n"
-      "[[walls]]\ntype = \"plane\"\npoint = [0, 0.03, 0]\nnormal = [0, -1, 0]\n",
-      duration, checkpoint_interval);
+  return test::thrown_box_case_with(duration, "",
+                                    fmt::format("checkpoint_interval = {}\n", checkpoint_interval));
 }
 
 nlohmann::json summary(const fs::path& dir) {

@@ -14,12 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
+using test::slurp;
 
 TEST(SchemaCommand, PrintsWithoutOutAndWritesOnlyWhenAsked) {
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
@@ -27,10 +22,10 @@ TEST(SchemaCommand, PrintsWithoutOutAndWritesOnlyWhenAsked) {
   test::TempDir tmp;
   const std::string cd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' schema";
   ASSERT_EQ(std::system((cd + " > printed.md").c_str()), 0);
-  EXPECT_EQ(read_all(tmp.path() / "printed.md"), schema_markdown());
+  EXPECT_EQ(slurp(tmp.path() / "printed.md"), schema_markdown());
   EXPECT_FALSE(fs::exists(tmp.path() / "docs")) << "schema without --out wrote a file";
   ASSERT_EQ(std::system((cd + " --out ref/parameters.md > /dev/null").c_str()), 0);
-  EXPECT_EQ(read_all(tmp.path() / "ref" / "parameters.md"), schema_markdown());
+  EXPECT_EQ(slurp(tmp.path() / "ref" / "parameters.md"), schema_markdown());
 }
 
 }  // namespace
