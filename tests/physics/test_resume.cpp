@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include "collision_helpers.hpp"
+#include "tests/physics/same_state.hpp"
 #include "dem/core/random.hpp"
 
 namespace fz::test {
@@ -32,19 +33,6 @@ dem::System lattice_bed(const dem::ContactLaw& law) {
   return sys;
 }
 
-void expect_same(const dem::System& a, const dem::System& b) {
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  ASSERT_EQ(p.size(), q.size());
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    ASSERT_EQ(p.id[k], q.id[k]);
-    ASSERT_EQ(p.x[k], q.x[k]) << "particle " << p.id[k];
-    ASSERT_EQ(p.v[k], q.v[k]);
-    ASSERT_EQ(p.w[k], q.w[k]);
-  }
-  EXPECT_EQ(a.time(), b.time());
-  EXPECT_EQ(a.steps(), b.steps());
-}
 
 class Resume : public ::testing::TestWithParam<const char*> {};
 
@@ -61,10 +49,10 @@ TEST_P(Resume, RestoredRunEqualsUninterruptedRun) {
   auto resumed = lattice_bed(law);  // a fresh system with the same walls and law
   resumed.restore_state(saved);
   whole.run(1500);
-  expect_same(whole, resumed);
+  expect_same_state(whole, resumed);
   whole.run(2500);
   resumed.run(2500);
-  expect_same(whole, resumed);
+  expect_same_state(whole, resumed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, Resume, ::testing::Values("walton_braun", "linear"));

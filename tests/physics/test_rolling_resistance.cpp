@@ -22,6 +22,7 @@
 #include <algorithm>
 
 #include "collision_helpers.hpp"
+#include "tests/physics/same_state.hpp"
 #include "dem/core/random.hpp"
 
 namespace fz::test {
@@ -208,18 +209,6 @@ dem::System rolling_bed(const char* model, Real mu_r) {
   return sys;
 }
 
-void expect_same(const dem::System& a, const dem::System& b) {
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  ASSERT_EQ(p.size(), q.size());
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    ASSERT_EQ(p.id[k], q.id[k]);
-    ASSERT_EQ(p.x[k], q.x[k]) << "particle " << p.id[k];
-    ASSERT_EQ(p.v[k], q.v[k]);
-    ASSERT_EQ(p.w[k], q.w[k]);
-  }
-  EXPECT_EQ(a.steps(), b.steps());
-}
 
 TEST_P(Rolling, RestoredRunWithRollingHistoriesEqualsUninterruptedRun) {
   omp_set_num_threads(1);
@@ -239,10 +228,10 @@ TEST_P(Rolling, RestoredRunWithRollingHistoriesEqualsUninterruptedRun) {
   auto resumed = rolling_bed(GetParam(), 0.3);
   resumed.restore_state(saved);
   whole.run(1500);
-  expect_same(whole, resumed);
+  expect_same_state(whole, resumed);
   whole.run(1500);
   resumed.run(1500);
-  expect_same(whole, resumed);
+  expect_same_state(whole, resumed);
 }
 
 TEST(Rolling, StatesRestoreAcrossRollingAndNoRolling) {
@@ -283,7 +272,7 @@ TEST(Rolling, ZeroCoefficientWithAModelEqualsNoRolling) {
     spring.add_particle(p.x[k], p.v[k], p.radius[k], kDensity);
   none.run(800);
   spring.run(800);
-  expect_same(none, spring);
+  expect_same_state(none, spring);
 }
 
 }  // namespace
