@@ -312,23 +312,9 @@ TEST(PelletFiles, BadCsvFilesAreRefusedNamingTheLine) {
 
 namespace cli {
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-Result feedzone(const TempDir& tmp, const std::string& args) {
-  const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
-  const auto err = tmp.path() / "stderr";
-  const std::string cmd = "cd '" + tmp.path().string() + "' && '" + exe.string() + "' " + args +
-                          " >/dev/null 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
-}
+// feedzone ARGS in tmp: exit code and stderr (tests/unit/coupling/case_test_util.hpp).
+using Result = test::ProgramResult;
+constexpr auto feedzone = test::run_feedzone;
 
 }  // namespace cli
 
