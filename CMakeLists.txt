@@ -51,11 +51,12 @@ endif()
 
 # The repository root is the include root: #include "dem/walls/plane.hpp".
 include_directories(${PROJECT_SOURCE_DIR})
-configure_file(coupling/version.hpp.in ${PROJECT_BINARY_DIR}/generated/coupling/version.hpp @ONLY)
+configure_file(app/version.hpp.in ${PROJECT_BINARY_DIR}/generated/app/version.hpp @ONLY)
 
 add_subdirectory(dem)
 add_subdirectory(plug)
 add_subdirectory(coupling)
+add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)

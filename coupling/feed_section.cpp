@@ -8,8 +8,8 @@
 #include <cmath>
 #include <limits>
 
-#include "coupling/case/case.hpp"
-#include "coupling/plug_command.hpp"
+#include "app/config/case.hpp"
+#include "app/run/plug_alone.hpp"
 #include "plug/errors.hpp"
 
 namespace fz::coupling {

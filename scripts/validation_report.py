@@ -233,7 +233,7 @@ def across_velocity_by_depth(run5):
 
 def window_from_series(run):
     """The averaging window's output again from the run's time series: every observation from
-    the window's start less half a step (the schedule of coupling/measurements.cpp since the
+    the window's start less half a step (the schedule of app/observe/measurements.cpp since the
     rounding fix), the net mass through the section over that span, and the spread of the
     whole intervals in it."""
     h, s = run["h5"], run["summary"]

@@ -16,10 +16,10 @@ function(fz_test_exe name dir)
 endfunction()
 fz_test_exe(fz_dem_unit_tests unit/dem fz_dem)
 fz_test_exe(fz_plug_unit_tests unit/plug fz_plug)
-fz_test_exe(fz_coupling_unit_tests unit/coupling fz_coupling)
+fz_test_exe(fz_coupling_unit_tests unit/coupling fz_app)
 # The command-line tests run build/feedzone: building the tests builds it, and a missing binary fails.
 add_dependencies(fz_coupling_unit_tests feedzone)
 fz_test_exe(fz_physics_tests physics fz_dem)
 # The promises of the feedzone binary (folders, locks, signals, refusals): these tests run it.
-fz_test_exe(fz_reliability_tests reliability fz_coupling)
+fz_test_exe(fz_reliability_tests reliability fz_app)
 add_dependencies(fz_reliability_tests feedzone)

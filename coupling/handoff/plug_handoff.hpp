@@ -55,7 +55,7 @@ fz::plug::PlugInput handoff_input(const fz::plug::PlugInput& base, const Interfa
 HandoffResult solve_handoff(const fz::plug::PlugInput& base, const InterfaceState& s,
                             double section_end, bool use_dem_bulk_density = true);
 
-// The same from a case: the [plug*] sections (coupling/plug_command.hpp, plug_case_from, with the
+// The same from a case: the [plug*] sections (app/run/plug_alone.hpp, plug_case_from, with the
 // position tables taken in the DEM frame, i.e. shifted to start at the transition), section_end
 // = coupling.solids_conveying_length (default plug_geometry.length), bulk density from
 // coupling.bulk_density ("dem" or "case"). Refusals are fz::coupling::InputError naming the

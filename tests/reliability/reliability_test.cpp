@@ -16,11 +16,11 @@
 #include <sstream>
 #include <thread>
 
-#include "coupling/case/case.hpp"
-#include "coupling/checkpointing.hpp"
-#include "coupling/output/checkpoint.hpp"
-#include "coupling/output/output_dir.hpp"
-#include "coupling/run_case.hpp"
+#include "app/config/case.hpp"
+#include "app/run/checkpointing.hpp"
+#include "app/output/checkpoint.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/run/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -2,7 +2,7 @@
 // allowed type or range); all errors of a file are reported together.
 #include <gtest/gtest.h>
 
-#include "coupling/case/case.hpp"
+#include "app/config/case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

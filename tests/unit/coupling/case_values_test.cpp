@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <fstream>
 
-#include "coupling/case/case.hpp"
-#include "coupling/case/schema.hpp"
+#include "app/config/case.hpp"
+#include "app/config/schema.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -10,9 +10,9 @@
 
 #include <fstream>
 
-#include "coupling/case/case.hpp"
-#include "coupling/output/checkpoint.hpp"
-#include "coupling/run_case.hpp"
+#include "app/config/case.hpp"
+#include "app/output/checkpoint.hpp"
+#include "app/run/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

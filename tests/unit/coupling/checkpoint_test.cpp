@@ -11,12 +11,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "coupling/case/case.hpp"
-#include "coupling/checkpointing.hpp"
-#include "coupling/dem_scene.hpp"
-#include "coupling/output/checkpoint.hpp"
-#include "coupling/output/output_dir.hpp"
-#include "coupling/run_case.hpp"
+#include "app/config/case.hpp"
+#include "app/run/checkpointing.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/output/checkpoint.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/run/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -1,4 +1,4 @@
-// `feedzone run` on a coupled case (coupling/run_case.cpp, docs/coupling.md §5), end to end on a
+// `feedzone run` on a coupled case (app/run/run_case.cpp, docs/coupling.md §5), end to end on a
 // small open screw (two leads, 300 pellets placed in the channel, a back-pressure zone at the
 // discharge, a fraction of a revolution): one-way writes the feed-section keys and the plug
 // profile; the hand-off values in summary.json are the DEM's measured values (read back from
@@ -18,11 +18,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "coupling/case/case.hpp"
+#include "app/config/case.hpp"
 #include "coupling/handoff/plug_handoff.hpp"
-#include "coupling/output/output_dir.hpp"
-#include "coupling/checkpointing.hpp"
-#include "coupling/run_case.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/run/checkpointing.hpp"
+#include "app/run/run_case.hpp"
 #include "tests/darnell_mol_reference.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 

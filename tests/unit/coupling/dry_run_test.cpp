@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "coupling/case/case.hpp"
-#include "coupling/dem_scene.hpp"
-#include "coupling/dry_run.hpp"
+#include "app/config/case.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/run/dry_run.hpp"
 
 namespace fz::coupling {
 namespace {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "coupling/case/case.hpp"
-#include "coupling/dem_scene.hpp"
-#include "coupling/extruder_scene.hpp"
+#include "app/config/case.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/scene/extruder_scene.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -9,10 +9,10 @@
 
 #include <cmath>
 
-#include "coupling/case/case.hpp"
+#include "app/config/case.hpp"
 #include "coupling/feed_section.hpp"
 #include "coupling/handoff/plug_handoff.hpp"
-#include "coupling/output/summary.hpp"
+#include "app/output/summary.hpp"
 #include "tests/darnell_mol_reference.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 

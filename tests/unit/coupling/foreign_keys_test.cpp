@@ -2,7 +2,7 @@
 // feedzone takes instead, at their file and line, not with a guess at a typo.
 #include <gtest/gtest.h>
 
-#include "coupling/case/case.hpp"
+#include "app/config/case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

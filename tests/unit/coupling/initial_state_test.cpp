@@ -3,7 +3,7 @@
 // the same seed; pellet files written and read back give the same doubles; the shared LIGGGHTS
 // deck's 11,112 pellets load with their count and mass and clear of feedzone's walls; bad files
 // are refused naming their line.
-#include "coupling/initial/initial_state.hpp"
+#include "app/scene/initial_state.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -14,11 +14,11 @@
 #include <iterator>
 #include <numbers>
 
-#include "coupling/case/case.hpp"
-#include "coupling/dem_scene.hpp"
-#include "coupling/extruder_scene.hpp"
-#include "coupling/initial/pellet_files.hpp"
-#include "coupling/output/checkpoint.hpp"
+#include "app/config/case.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/scene/extruder_scene.hpp"
+#include "app/scene/pellet_files.hpp"
+#include "app/output/checkpoint.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

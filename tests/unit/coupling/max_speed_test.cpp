@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "coupling/case/case.hpp"
-#include "coupling/dem_scene.hpp"
-#include "coupling/measurements.hpp"
-#include "coupling/run_case.hpp"
+#include "app/config/case.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/observe/measurements.hpp"
+#include "app/run/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

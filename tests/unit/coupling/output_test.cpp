@@ -5,9 +5,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "coupling/case/case.hpp"
-#include "coupling/output/output_dir.hpp"
-#include "coupling/output/summary.hpp"
+#include "app/config/case.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/output/summary.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -2,8 +2,8 @@
 // seed's own values give no warning.
 #include <gtest/gtest.h>
 
-#include "coupling/case/case.hpp"
-#include "coupling/case/plausibility.hpp"
+#include "app/config/case.hpp"
+#include "app/config/plausibility.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

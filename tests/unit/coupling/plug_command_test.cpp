@@ -4,7 +4,7 @@
 // headline (docs/plug-model.md §7) equal to the constant-coefficient closed form; every bad
 // input tried here exits 2 with a message naming the input (file:line:key where the case
 // gives it) and leaves no output folder behind.
-#include "coupling/plug_command.hpp"
+#include "app/run/plug_alone.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -17,8 +17,8 @@
 #include <numbers>
 #include <regex>
 
-#include "coupling/case/case.hpp"
-#include "coupling/dem_scene.hpp"
+#include "app/config/case.hpp"
+#include "app/scene/dem_scene.hpp"
 #include "tests/darnell_mol_reference.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 

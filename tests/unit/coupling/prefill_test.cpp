@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "coupling/output/checkpoint.hpp"
+#include "app/output/checkpoint.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -2,7 +2,7 @@
 // could disagree), and say so when there is no figure or no transition.
 #include <gtest/gtest.h>
 
-#include "coupling/output/result_block.hpp"
+#include "app/output/result_block.hpp"
 
 namespace fz::coupling {
 namespace {

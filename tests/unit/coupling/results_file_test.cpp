@@ -3,7 +3,7 @@
 // writer lists them again; results.xmf points only at datasets that exist with the declared
 // dimensions (checked with h5py and xml.etree under /usr/bin/python3, and with ParaView's XDMF
 // reader under pvpython when it is installed); the plot script draws the figures of a run.
-#include "coupling/output/results_file.hpp"
+#include "app/output/results_file.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -12,11 +12,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "coupling/case/case.hpp"
-#include "coupling/output/snapshots.hpp"
-#include "coupling/output/vtk_scene.hpp"
-#include "coupling/output/xdmf.hpp"
-#include "coupling/plot_command.hpp"
+#include "app/config/case.hpp"
+#include "app/output/snapshots.hpp"
+#include "app/output/vtk_scene.hpp"
+#include "app/output/xdmf.hpp"
+#include "app/output/figures.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

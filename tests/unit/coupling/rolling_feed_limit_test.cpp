@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "coupling/case/case.hpp"
-#include "coupling/dem_scene.hpp"
-#include "coupling/feed_limit.hpp"
+#include "app/config/case.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/observe/feed_limit.hpp"
 
 namespace fz::coupling {
 namespace {

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "coupling/case/schema.hpp"
+#include "app/config/schema.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "coupling/case/case.hpp"
+#include "app/config/case.hpp"
 
 namespace fz::coupling {
 namespace {

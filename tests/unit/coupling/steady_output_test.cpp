@@ -1,4 +1,4 @@
-// The output's standard error, drift and steady verdict (coupling/steady_output.hpp) against
+// The output's standard error, drift and steady verdict (app/observe/steady_output.hpp) against
 // closed forms and against the spread of many synthetic series whose correlation is known.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "coupling/steady_output.hpp"
+#include "app/observe/steady_output.hpp"
 
 namespace fz::coupling {
 namespace {

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "coupling/case/case.hpp"
-#include "coupling/output/results_file.hpp"
-#include "coupling/study_command.hpp"
+#include "app/config/case.hpp"
+#include "app/output/results_file.hpp"
+#include "app/run/study.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

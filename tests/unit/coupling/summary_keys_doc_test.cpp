@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "coupling/case/case.hpp"
-#include "coupling/run_case.hpp"
+#include "app/config/case.hpp"
+#include "app/run/run_case.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

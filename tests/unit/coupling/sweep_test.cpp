@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "coupling/case/case.hpp"
-#include "coupling/output/checkpoint.hpp"
-#include "coupling/output/output_dir.hpp"
-#include "coupling/sweep_command.hpp"
+#include "app/config/case.hpp"
+#include "app/output/checkpoint.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/run/sweep.hpp"
 #include "dem/engine/system.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "coupling/case/case.hpp"
-#include "coupling/run_case.hpp"
-#include "coupling/transition_command.hpp"
+#include "app/config/case.hpp"
+#include "app/run/run_case.hpp"
+#include "app/cli/transition_command.hpp"
 #include "tests/unit/coupling/case_test_util.hpp"
 
 namespace fz::coupling {

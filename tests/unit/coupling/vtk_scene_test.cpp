@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "coupling/output/vtk_scene.hpp"
+#include "app/output/vtk_scene.hpp"
 
 namespace fz::coupling {
 namespace {

@@ -1,0 +1,829 @@
+// The run's observers: schedule, time series, profiles, coordination, snapshots, results files.
+#include "app/observe/measurements.hpp"
+
+#include "app/observe/steady_output.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <fstream>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "app/scene/extruder_scene.hpp"
+#include "app/output/snapshots.hpp"
+#include "app/output/xdmf.hpp"
+#include "dem/observers/contact_fields.hpp"
+
+namespace fz::coupling {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kMaxCoordination = 16;
+
+// The time-series columns, in order: name, unit, doc.
+struct SeriesSpec {
+  const char* name;
+  const char* unit;
+  const char* doc;
+};
+constexpr SeriesSpec kSeries[] = {
+    {"screw_turns", "turns", "screw rotation since the run's start"},
+    {"screw_speed_rpm", "1/min", "screw speed at the observation"},
+    {"pellets_in_domain", "1", "pellets in the domain"},
+    {"kinetic_energy_J", "J", "translational + rotational kinetic energy of all pellets"},
+    {"mass_flow_kg_per_h", "kg/h",
+     "net mass through the flow cross-section since the previous observation, per hour (NaN at "
+     "the first observation)"},
+    {"mass_beyond_section_kg", "kg",
+     "mass downstream of the flow cross-section plus what has left downstream (its increase is "
+     "the net mass that crossed)"},
+    {"screw_torque_Nm", "N m",
+     "x component of the pellets' moment on root and flights, mean over the interval"},
+    {"drive_power_W", "W", "power the drive supplies, mean over the interval"},
+    {"barrel_load_N", "N", "magnitude of the pellets' force on the barrel at the observation"},
+    {"coordination_mean", "1", "mean number of load-bearing contacts per pellet (pellets and walls)"},
+    {"max_overlap_fraction", "1", "largest overlap over the smaller diameter, at the observation"},
+    {"max_pellet_speed_m_s", "m/s",
+     "largest pellet speed at the end of any step since the previous observation (a pellet "
+     "ejected from a pinch shows here)"},
+};
+constexpr std::size_t kNSeries = std::size(kSeries);
+std::size_t series_index(const std::string& name) {
+  for (std::size_t k = 0; k < kNSeries; ++k)
+    if (name == kSeries[k].name) return k;
+  throw std::out_of_range("no time series " + name);
+}
+
+const dem::HelicalFlight* find_flight(const dem::System& sys, const ExtruderScene& ex) {
+  for (auto w : ex.screw_walls)
+    if (const auto* f = std::get_if<dem::HelicalFlight>(&sys.walls()[w].shape)) return f;
+  return nullptr;
+}
+
+std::vector<double> sum_vectors(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> r(std::max(a.size(), b.size()), 0.0);
+  for (std::size_t k = 0; k < a.size(); ++k) r[k] += a[k];
+  for (std::size_t k = 0; k < b.size(); ++k) r[k] += b[k];
+  return r;
+}
+
+Table profile_table(const dem::ProfileData& d, const std::string& group, double barrel_diameter,
+                    const std::string& about) {
+  Table t;
+  t.group = group;
+  for (const auto& col : d.columns) {
+    std::vector<std::size_t> shape;
+    if (col.components > 1) shape = {d.bins, static_cast<std::size_t>(col.components)};
+    t.columns.push_back(Column::real(col.name, col.unit, "", col.values, shape));
+  }
+  // Aliases under the names the plots and docs/results.md use.
+  auto alias = [&](const char* from, const char* to, const char* unit, const char* doc) {
+    for (const auto& col : d.columns)
+      if (col.name == from) t.columns.push_back(Column::real(to, unit, doc, col.values));
+  };
+  alias("x_over_D", "x_LD", "1", "axial bin centre in barrel diameters from the drive end");
+  alias("packing_fraction", "packing", "1", "solid volume fraction of the bin");
+  alias("v_screw_down", "v_down_m_s", "m/s", "mean down-channel velocity, screw frame");
+  alias("v_screw_cross", "v_cross_m_s", "m/s",
+        "mean cross-channel velocity, screw frame (positive towards the pushing flank)");
+  alias("pressure", "pressure_Pa", "Pa", "mean contact pressure -tr(sigma)/3 (Love-Weber)");
+  bool has_xi = false;
+  for (const auto& col : d.columns) has_xi |= col.name == "xi_lo";
+  if (has_xi) {
+    const auto& lo = d.column("xi_lo").values;
+    const auto& hi = d.column("xi_hi").values;
+    std::vector<double> xi(lo.size());
+    for (std::size_t k = 0; k < xi.size(); ++k) xi[k] = 0.5 * (lo[k] + hi[k]);
+    t.columns.push_back(Column::real("xi", "1", "bin centre across the channel (0 trailing, 1 pushing flank)", xi));
+  }
+  (void)barrel_diameter;
+  t.text["layout"] = d.layout;
+  t.text["about"] = about;
+  t.reals["observations"] = static_cast<double>(d.observations);
+  return t;
+}
+
+}  // namespace
+
+Measurements::Measurements(const Case& c, const dem::System& sys, const ExtruderScene* ex,
+                           double t_begin, double t_end)
+    : t_begin_(t_begin), t_end_(t_end) {
+  every_rad_ = c.real("output.observe_every_deg") * kPi / 180;
+  interval_s_ = c.real("output.observe_interval_s");
+  steady_tolerance_ = c.real("output.steady_tolerance");
+  window_start_ = t_begin + c.real("output.average_start_fraction") * (t_end - t_begin);
+  snapshot_rad_ = 2 * kPi * c.real("output.snapshot_every_turns");
+  next_snapshot_rad_ = snapshot_rad_;
+  series_.assign(kNSeries, {});
+  coord_window_.assign(kMaxCoordination + 1, 0.0);
+  if (!ex) return;
+
+  screw_walls_ = ex->screw_walls;
+  if (!ex->guarded_walls.empty()) barrel_wall_ = ex->guarded_walls.front();  // the barrel
+  barrel_diameter_ = 2 * ex->barrel_radius;
+  const dem::HelicalFlight* flight = find_flight(sys, *ex);
+  if (!flight) return;
+  // A periodic section's flights overhang the period by a lead at each end: the frame covers the
+  // period itself (the same helix, started one lead later).
+  dem::HelicalFlightParams fp = flight->params();
+  if (ex->periodic) {
+    fp.x0 = 0;
+    fp.x1 = c.real("periodic.length");
+    fp.start_angle += 2 * kPi;
+  }
+  frame_.emplace(fp);
+  const double x_lo = frame_->x0(), x_hi = frame_->x1();
+  const double xf = c.real("output.flow_section_LD") * barrel_diameter_;
+  if (!(xf > x_lo && xf < x_hi))
+    throw InputError({fmt::format(
+        "{}: output.flow_section_LD = {} puts the flow cross-section at x = {:.4g} m, outside the "
+        "screw ({:.4g} .. {:.4g} m); allowed: {:.4g} < flow_section_LD < {:.4g}",
+        c.where("output.flow_section_LD"), c.real("output.flow_section_LD"), xf, x_lo, x_hi,
+        x_lo / barrel_diameter_, x_hi / barrel_diameter_)});
+  flow_.emplace(xf);
+
+  dem::ProfileFields fields;
+  fields.scalar_names = {"coordination"};
+  fields.scalar_units = {"1"};
+  fields.love_weber = true;
+  dem::AlongChannelBins along;
+  along.ds = c.real("output.profile_bin_rad");
+  along_.emplace(*frame_, along, fields);
+  dem::AlongChannelBins turn;
+  turn.ds = 2 * kPi;
+  per_turn_.emplace(*frame_, turn);
+  turns_ = per_turn_->bins();
+
+  dem::AcrossChannelBins across;
+  across.x_position = c.real("output.across_LD") * barrel_diameter_;
+  across.n_w = static_cast<int>(c.integer("output.across_bins"));
+  across.ds = along.ds;
+  // The margin ChannelProfile demands (dem/observers/channel_profile.cpp): half a pitch for the
+  // window's recentring plus the channel bin's own half-width, at both ends of the flights.
+  const double margin = 0.5 * frame_->pitch() + 0.5 * along.ds * frame_->helix_b() +
+                        (across.lab_angle ? 0.5 * frame_->pitch() : 0.0);
+  const double a_lo = frame_->x0() + margin, a_hi = frame_->x1() - margin;
+  if (!(across.x_position >= a_lo && across.x_position <= a_hi))
+    throw InputError({fmt::format(
+        "{}: output.across_LD = {} puts the across-channel window at x = {:.4g} m, not inside the "
+        "screw's flights ({:.4g} .. {:.4g} m) with half a pitch and half a bin to spare; allowed: "
+        "{:.4g} <= across_LD <= {:.4g}",
+        c.where("output.across_LD"), c.real("output.across_LD"), across.x_position, frame_->x0(),
+        frame_->x1(), a_lo / barrel_diameter_, a_hi / barrel_diameter_)});
+  across_.emplace(*frame_, across, fields);
+
+  // Transition windows for the coupling: whole observations, so that a window's length does not
+  // depend on rounding of the accumulated rotation.
+  if (c.declared("coupling")) {
+    window_obs_ = static_cast<std::size_t>(std::max<long>(
+        1, std::lround(c.real("coupling.window_revolutions") * 2 * kPi / every_rad_)));
+    max_windows_ = static_cast<std::size_t>(c.integer("coupling.windows"));
+    window_bin_width_ = along.ds * frame_->helix_b();
+  }
+}
+
+Measurements::~Measurements() = default;
+
+void Measurements::set_folder(const std::filesystem::path& run_folder, std::uint64_t resumed_step) {
+  snapshots_ = std::make_unique<SnapshotWriter>(run_folder);
+  if (resumed_step > 0) snapshots_->discard_after(resumed_step);
+}
+
+double Measurements::phase(double turned, double idle) const {
+  // The rotation and the idle time are sums over steps: a boundary that a step ends on exactly
+  // (90 degrees after 15,000 steps) comes out a rounding short of it. The slack (1e-6 of an
+  // interval, far below one step's share) puts that observation on the step that reaches the
+  // boundary, and keeps the last one of a run whose length is a whole number of intervals.
+  return turned / every_rad_ + idle / interval_s_ + 1e-6;
+}
+
+void Measurements::before_step(dem::System& sys, double turn) {
+  const double dt = sys.settings().dt;
+  const double idle_next = idle_ + (turn == 0 ? dt : 0.0);
+  pending_ = first_ || std::floor(phase(turned_ + turn, idle_next)) > std::floor(phase(turned_, idle_));
+  if (pending_) sys.record_contacts_next_step();
+}
+
+void Measurements::after_step(const dem::System& sys, const ExtruderScene* ex, double turn) {
+  const double v = sys.stats().max_speed;
+  speed_interval_max_ = std::max(speed_interval_max_, v);
+  if (v > speed_run_max_) {
+    speed_run_max_ = v;
+    speed_run_max_time_ = sys.time();
+  }
+  if (turn == 0)
+    idle_ += sys.settings().dt;
+  else
+    turned_ += turn;
+  if (pending_) {
+    observe(sys, ex);
+    pending_ = false;
+    first_ = false;
+  }
+  if (snapshot_rad_ > 0 && turned_ >= next_snapshot_rad_) {
+    snapshot(sys);
+    while (next_snapshot_rad_ <= turned_) next_snapshot_rad_ += snapshot_rad_;
+  }
+}
+
+std::vector<double> Measurements::coordination_per_particle(const dem::System& sys) const {
+  const auto& rec = sys.contact_record();
+  const std::size_t n = sys.particles().size();
+  std::vector<double> z(n, 0.0);
+  if (!rec.valid || rec.step != sys.steps()) return z;
+  const auto c = dem::coordination(n, rec);
+  for (std::size_t i = 0; i < n; ++i) z[i] = c.pairs[i] + c.walls[i];
+  return z;
+}
+
+void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
+  const auto& p = sys.particles();
+  const std::size_t n = p.size();
+  const double t = sys.time();
+  // In the averaging window: from window_start_, less a step's rounding of the summed time.
+  const bool in_window = t >= window_start_ - 0.5 * sys.settings().dt;
+  const auto& rec = sys.contact_record();
+  const bool have_contacts = rec.valid && rec.step == sys.steps();
+
+  times_.push_back(t);
+  auto put = [&](const char* name, double v) { series_[series_index(name)].push_back(v); };
+  put("screw_turns", turned_ / (2 * kPi));
+  put("screw_speed_rpm", ex ? ex->rpm_now : 0.0);
+  put("pellets_in_domain", static_cast<double>(n));
+  put("kinetic_energy_J", p.kinetic_energy());
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double flow = nan, beyond = nan;
+  if (flow_) {
+    const auto r = flow_->read(sys);
+    beyond = r.mass_beyond;
+    if (flow_prev_valid_ && t > flow_time_prev_)
+      flow = (r.mass_beyond - flow_mass_prev_) / (t - flow_time_prev_) * 3600;
+    flow_mass_prev_ = r.mass_beyond;
+    flow_time_prev_ = t;
+    flow_prev_valid_ = true;
+    if (in_window) {
+      if (!window_open_) {
+        window_open_ = true;
+        window_mass0_ = r.mass_beyond;
+        window_time0_ = t;
+      }
+      window_mass1_ = r.mass_beyond;
+      window_time1_ = t;
+    }
+  }
+  put("mass_flow_kg_per_h", flow);
+  put("mass_beyond_section_kg", beyond);
+
+  double torque = 0, power = 0;
+  if (ex && t > time_prev_ && !first_) {
+    torque = (ex->torque_sum - torque_sum_prev_) / (t - time_prev_);
+    power = (ex->power_sum - power_sum_prev_) / (t - time_prev_);
+  } else if (ex) {
+    torque = ex->torque_now;
+  }
+  if (ex) {
+    torque_sum_prev_ = ex->torque_sum;
+    power_sum_prev_ = ex->power_sum;
+  }
+  time_prev_ = t;
+  put("screw_torque_Nm", torque);
+  put("drive_power_W", power);
+  put("barrel_load_N", barrel_wall_ ? sys.walls()[*barrel_wall_].reaction_force.norm() : 0.0);
+
+  std::vector<double> z;
+  std::vector<dem::Mat3> lw;
+  if (have_contacts) {
+    const auto c = dem::coordination(n, rec);
+    z.resize(n);
+    for (std::size_t i = 0; i < n; ++i) z[i] = c.pairs[i] + c.walls[i];
+    const auto dist = dem::coordination_distribution(c, kMaxCoordination, true);
+    if (coord_start_.empty()) coord_start_ = dist;
+    if (in_window && !dist.empty()) {
+      coord_window_ = sum_vectors(coord_window_, dist);
+      ++coord_window_n_;
+    }
+    lw = dem::love_weber_moments(n, rec, p.x);
+  } else {
+    z.assign(n, 0.0);
+    lw.assign(n, dem::Mat3::Zero());
+  }
+  double zsum = 0;
+  for (double v : z) zsum += v;
+  put("coordination_mean", n ? zsum / static_cast<double>(n) : 0.0);
+  put("max_overlap_fraction", sys.stats().max_overlap_fraction);
+  put("max_pellet_speed_m_s", speed_interval_max_);
+  speed_interval_max_ = 0;
+
+  if (frame_ && ex) {
+    double angle = 0, omega = 0;
+    if (!screw_walls_.empty()) {
+      angle = sys.walls()[screw_walls_.front()].motion.angle;
+      omega = sys.walls()[screw_walls_.front()].motion.omega;
+    }
+    const std::span<const double> zspan(z);
+    const std::span<const double> scalars[] = {zspan};
+    dem::ObservedParticles obs;
+    obs.x = p.x;
+    obs.v = p.v;
+    obs.radius = p.radius;
+    obs.scalars = scalars;
+    obs.love_weber = std::span<const Eigen::Matrix3d>(lw.data(), lw.size());
+    obs.screw_angle = angle;
+    obs.omega = omega;
+    // Solids pulsing: the packing of each turn now.
+    per_turn_->reset();
+    dem::ObservedParticles bare = obs;
+    bare.scalars = {};
+    bare.love_weber = {};
+    per_turn_->observe(bare);
+    const auto d = per_turn_->result();
+    const auto& pk = d.column("packing_fraction").values;
+    for (std::size_t k = 0; k < turns_; ++k) packing_by_turn_.push_back(k < pk.size() ? pk[k] : 0.0);
+    if (in_window) {
+      along_->observe(obs);
+      across_->observe(obs);
+      if (window_obs_ > 0) {
+        const double turns = turned_ / (2 * kPi);
+        if (!window_now_) {
+          window_now_.emplace(TransitionWindow{*along_, t, t, beyond, beyond, turns, turns});
+          window_now_->profile.reset();
+        }
+        window_now_->profile.observe(obs);
+        window_now_->time_last = t;
+        window_now_->mass_last = beyond;
+        window_now_->turns_last = turns;
+        if (window_now_->profile.observations() >= window_obs_) {
+          windows_.push_back(std::move(*window_now_));
+          window_now_.reset();
+          if (windows_.size() > max_windows_) windows_.erase(windows_.begin());
+        }
+      }
+    }
+  }
+}
+
+void Measurements::snapshot(const dem::System& sys) {
+  if (!snapshots_) return;
+  const auto z = coordination_per_particle(sys);
+  snapshots_->write(sys, z);
+}
+
+double Measurements::last_mass_flow_kg_per_h() const {
+  const auto& f = series_[series_index("mass_flow_kg_per_h")];
+  return f.empty() ? std::numeric_limits<double>::quiet_NaN() : f.back();
+}
+
+const std::vector<double>& Measurements::time_series(const std::string& name) const {
+  if (name == "time_s") return times_;
+  return series_[series_index(name)];
+}
+
+std::vector<Table> Measurements::tables() const {
+  std::vector<Table> out;
+  Table ts;
+  ts.group = "time_series";
+  ts.text["about"] = "one row per observation (docs/results.md)";
+  ts.columns.push_back(Column::real("time_s", "s", "simulated time of the observation", times_));
+  for (std::size_t k = 0; k < kNSeries; ++k)
+    ts.columns.push_back(Column::real(kSeries[k].name, kSeries[k].unit, kSeries[k].doc, series_[k]));
+  if (turns_ > 0)
+    ts.columns.push_back(Column::real(
+        "packing_by_turn", "1",
+        "packing fraction of each turn of the channel (columns: turns from the flight start)",
+        packing_by_turn_, {times_.size(), turns_}));
+  if (flow_) ts.reals["flow_section_x_m"] = flow_->position();
+  out.push_back(std::move(ts));
+
+  if (along_ && along_->observations() > 0)
+    out.push_back(profile_table(along_->result(), "profiles/along_channel", barrel_diameter_,
+                                "averaged over the window; bins of output.profile_bin_rad"));
+  if (across_ && across_->observations() > 0)
+    out.push_back(profile_table(across_->result(), "profiles/across_channel", barrel_diameter_,
+                                "averaged over the window at output.across_LD"));
+
+  if (!windows_.empty()) out.push_back(window_mean_table());
+
+  if (!coord_start_.empty()) {
+    Table c;
+    c.group = "coordination";
+    std::vector<double> k(kMaxCoordination + 1), end(coord_window_);
+    for (int i = 0; i <= kMaxCoordination; ++i) k[static_cast<std::size_t>(i)] = i;
+    for (auto& v : end) v = coord_window_n_ ? v / static_cast<double>(coord_window_n_) : 0.0;
+    c.columns.push_back(Column::real("contacts", "1",
+                                     "load-bearing contacts per pellet (pellets and walls; the last "
+                                     "entry collects this many or more)",
+                                     k));
+    c.columns.push_back(Column::real("frequency_start", "1",
+                                     "fraction of pellets with that many contacts at the run's "
+                                     "first step",
+                                     coord_start_));
+    c.columns.push_back(Column::real("frequency_end", "1",
+                                     "the same, averaged over the observations of the window",
+                                     end));
+    c.reals["window_observations"] = static_cast<double>(coord_window_n_);
+    out.push_back(std::move(c));
+  }
+  for (const auto& t : extra_tables_) out.push_back(t);
+  return out;
+}
+
+std::vector<AxialProfile> Measurements::axial_profiles() const {
+  std::vector<AxialProfile> out;
+  for (const auto& w : windows_) {
+    const auto d = w.profile.result();
+    AxialProfile a;
+    a.label = fmt::format("turns {:.2f}-{:.2f} (t = {:.4g}-{:.4g} s)", w.turns_first,
+                          w.turns_last, w.time_first, w.time_last);
+    a.x = d.column("x_centre").values;
+    a.width.assign(a.x.size(), window_bin_width_);
+    a.packing = d.column("packing_fraction").values;
+    a.coordination = d.column("coordination").values;
+    a.pressure = d.column("pressure").values;
+    const auto& v = d.column("v_screw_down").values;
+    const auto& rms = d.column("v_screw_down_rms").values;
+    a.fluctuation.resize(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k)
+      a.fluctuation[k] = std::abs(v[k]) > 0 ? rms[k] / std::abs(v[k])
+                                            : std::numeric_limits<double>::quiet_NaN();
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+double Measurements::windows_mass_flow() const {
+  if (windows_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto& a = windows_.front();
+  const auto& b = windows_.back();
+  const double span = b.time_last - a.time_first;
+  return span > 0 ? (b.mass_last - a.mass_first) / span : std::numeric_limits<double>::quiet_NaN();
+}
+
+double Measurements::windows_time_first() const {
+  return windows_.empty() ? std::numeric_limits<double>::quiet_NaN() : windows_.front().time_first;
+}
+
+double Measurements::windows_time_last() const {
+  return windows_.empty() ? std::numeric_limits<double>::quiet_NaN() : windows_.back().time_last;
+}
+
+namespace {
+
+// Per-bin mean over the windows of one column (component `comp` of `comps`), NaN entries
+// skipped; NaN where every window is NaN.
+std::vector<double> mean_over_windows(const std::vector<dem::ProfileData>& ds,
+                                      const std::string& name, int comps = 1, int comp = 0) {
+  const std::size_t nb = ds.front().bins;
+  std::vector<double> m(nb, 0.0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (const auto& d : ds) {
+      const double v = d.column(name).values[k * static_cast<std::size_t>(comps) +
+                                              static_cast<std::size_t>(comp)];
+      if (std::isfinite(v)) {
+        sum += v;
+        ++n;
+      }
+    }
+    m[k] = n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return m;
+}
+
+}  // namespace
+
+Measurements::BinValues Measurements::window_mean_at(double x) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  BinValues b{0, nan, nan, nan, nan};
+  if (windows_.empty()) return b;
+  std::vector<dem::ProfileData> ds;
+  for (const auto& w : windows_) ds.push_back(w.profile.result());
+  const auto& xc = ds.front().column("x_centre").values;
+  if (xc.empty()) return b;
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < xc.size(); ++k)
+    if (std::abs(xc[k] - x) < std::abs(xc[best] - x)) best = k;
+  b.bin = best;
+  b.x_centre = xc[best];
+  b.packing = mean_over_windows(ds, "packing_fraction")[best];
+  b.coordination = mean_over_windows(ds, "coordination")[best];
+  b.axial_stress = -mean_over_windows(ds, "stress", 9, 0)[best];  // -sigma_xx
+  return b;
+}
+
+Table Measurements::window_mean_table() const {
+  std::vector<dem::ProfileData> ds;
+  for (const auto& w : windows_) ds.push_back(w.profile.result());
+  Table t;
+  t.group = "coupling/dem_profile";
+  const auto& xc = ds.front().column("x_centre").values;
+  std::vector<double> xd(xc.size()), width(xc.size(), window_bin_width_);
+  for (std::size_t k = 0; k < xc.size(); ++k) xd[k] = xc[k] / barrel_diameter_;
+  auto sxx = mean_over_windows(ds, "stress", 9, 0);
+  for (auto& v : sxx) v = -v;
+  t.columns.push_back(Column::real("x_m", "m", "axial position of the bin's channel centre line", xc));
+  t.columns.push_back(Column::real("x_LD", "1", "the same in barrel diameters from the drive end", xd));
+  t.columns.push_back(Column::real("width_m", "m", "axial width of the bin, b ds", width));
+  t.columns.push_back(Column::real("packing", "1", "packing fraction, mean over the windows",
+                                   mean_over_windows(ds, "packing_fraction")));
+  t.columns.push_back(Column::real("coordination", "1",
+                                   "mean load-bearing contacts per pellet, mean over the windows",
+                                   mean_over_windows(ds, "coordination")));
+  t.columns.push_back(Column::real("pressure_Pa", "Pa", "-tr(sigma)/3, mean over the windows",
+                                   mean_over_windows(ds, "pressure")));
+  t.columns.push_back(Column::real("axial_stress_Pa", "Pa",
+                                   "-sigma_xx (compression positive), mean over the windows", sxx));
+  std::vector<double> pk, z;
+  for (std::size_t k = 0; k < xc.size(); ++k)
+    for (const auto& d : ds) {
+      pk.push_back(d.column("packing_fraction").values[k]);
+      z.push_back(d.column("coordination").values[k]);
+    }
+  t.columns.push_back(Column::real("packing_by_window", "1",
+                                   "packing fraction per window (columns: windows, oldest first)",
+                                   pk, {xc.size(), ds.size()}));
+  t.columns.push_back(Column::real("coordination_by_window", "1",
+                                   "coordination per window (columns: windows, oldest first)", z,
+                                   {xc.size(), ds.size()}));
+  t.text["about"] = "the transition windows the detector read: along-channel bins of "
+                    "output.profile_bin_rad, the last coupling.windows windows of "
+                    "coupling.window_revolutions turns (docs/coupling.md)";
+  t.reals["windows"] = static_cast<double>(windows_.size());
+  t.reals["observations_per_window"] = static_cast<double>(window_obs_);
+  t.reals["time_first_s"] = windows_.front().time_first;
+  t.reals["time_last_s"] = windows_.back().time_last;
+  return t;
+}
+
+void Measurements::restart_averaging(double t) {
+  window_start_ = t;
+  if (along_) along_->reset();
+  if (across_) across_->reset();
+  std::fill(coord_window_.begin(), coord_window_.end(), 0.0);
+  coord_window_n_ = 0;
+  window_open_ = false;
+  windows_.clear();
+  window_now_.reset();
+}
+
+void Measurements::write_time_series_csv(const std::filesystem::path& file) const {
+  // The time series of results.h5 for a spreadsheet: one row per observation, a header naming
+  // each column with its unit; empty cells where a value is NaN (the first interval's rates).
+  std::string csv = "time_s";
+  for (const auto& sp : kSeries) csv += fmt::format(",{} [{}]", sp.name, sp.unit);
+  csv += "\n";
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    csv += fmt::format("{:.9g}", times_[k]);
+    for (std::size_t j = 0; j < kNSeries; ++j) {
+      const double v = k < series_[j].size() ? series_[j][k] : std::nan("");
+      csv += std::isfinite(v) ? fmt::format(",{:.9g}", v) : std::string(",");
+    }
+    csv += "\n";
+  }
+  // Atomic like every file of the folder: a temporary beside it, then a rename.
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << csv;
+    if (!out.flush()) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+Summary Measurements::output_block(double mean_kg_per_h, double span_s, double rpm) const {
+  // The window's intervals: the observations after its first one, up to its last one; each
+  // interval's rate, torque and power are the series' values at its closing observation.
+  const auto& f = series_[series_index("mass_flow_kg_per_h")];
+  const auto& tq = series_[series_index("screw_torque_Nm")];
+  const auto& pw = series_[series_index("drive_power_W")];
+  std::vector<double> mid, rate;
+  double torque = 0, power = 0;
+  for (std::size_t k = 1; k < times_.size(); ++k)
+    if (times_[k] > window_time0_ && times_[k] <= window_time1_ && std::isfinite(f[k])) {
+      mid.push_back(0.5 * (times_[k - 1] + times_[k]));
+      rate.push_back(f[k]);
+      torque += tq[k] * (times_[k] - times_[k - 1]);
+      power += pw[k] * (times_[k] - times_[k - 1]);
+    }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // A figure needs at least two intervals (one has no error estimate): fewer is null.
+  const bool any = span_s > 0 && rate.size() >= 2;
+  const double mean = any ? mean_kg_per_h : nan;
+  const auto so = steady_output(mid, rate, mean, span_s, steady_tolerance_);
+  Summary o;
+  o.set("kg_per_h", mean);
+  o.set("standard_error_kg_per_h", so.standard_error);
+  o.set("intervals", so.intervals);
+  o.set("lag1_correlation", so.lag1_correlation);
+  o.set("drift_kg_per_h", so.drift);
+  o.set("drift_standard_error_kg_per_h", so.drift_standard_error);
+  o.set("steady", so.steady);
+  o.set("verdict", any ? so.verdict
+                        : fmt::format("no output: the averaging window holds {} observation "
+                                      "interval(s), 2 needed", rate.size()));
+  o.set("section_LD", flow_ ? flow_->position() / barrel_diameter_ : nan);
+  o.set("window_start_s", any ? window_time0_ : nan);
+  o.set("window_end_s", any ? window_time1_ : nan);
+  o.set("specific_output_kg_per_h_per_rpm", any && rpm != 0 ? mean / std::abs(rpm) : nan);
+  // Torque and power over the same intervals, and the specific energy they imply.
+  const double mean_torque = any ? torque / span_s : nan, mean_power = any ? power / span_s : nan;
+  o.set("screw_torque_Nm", mean_torque);
+  o.set("drive_power_W", mean_power);
+  o.set("specific_energy_kWh_per_kg",
+        any && mean > 0 ? mean_power / 1000.0 / mean : nan);  // kW / (kg/h) = kWh/kg
+  if (!any)
+    fmt::print(stderr, "feedzone: warning: no output figure: the averaging window holds {} "
+                       "observation interval(s), 2 needed (lengthen run.duration or lower "
+                       "output.average_start_fraction)\n", rate.size());
+  else if (!so.steady)
+    fmt::print(stderr, "feedzone: warning: output {:.4g} kg/h is {}\n", mean, so.verdict);
+  return o;
+}
+
+void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summary& s,
+                          const std::filesystem::path& folder) {
+  (void)ex;
+  if (snapshots_ && (snapshots_->entries().empty() || snapshots_->entries().back().step != sys.steps()))
+    snapshot(sys);
+  write_results(folder / "results.h5", tables());
+  write_time_series_csv(folder / "time_series.csv");
+  if (snapshots_) write_xdmf(folder / "results.xmf", snapshots_->entries());
+
+  Summary o;
+  o.set("observations", times_.size());
+  o.set("window_start_s", window_start_);
+  o.set("results", "results.h5");
+  if (snapshots_) o.set("snapshots", snapshots_->entries().size());
+  s.set("measurements", o);
+  s.set("max_pellet_speed_m_s", speed_run_max_);
+  s.set("max_pellet_speed_time_s", speed_run_max_time_);
+  if (flow_) {
+    const double span = window_time1_ - window_time0_;
+    // No window, no figure: null in summary.json (and a warning from output_block), never 0.
+    const double mean = span > 0 ? (window_mass1_ - window_mass0_) / span * 3600
+                                 : std::numeric_limits<double>::quiet_NaN();
+    // Spread of the per-interval rates inside the window.
+    const auto& f = series_[series_index("mass_flow_kg_per_h")];
+    double sum = 0, sum2 = 0;
+    std::size_t m = 0;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (times_[k] > window_time0_ && std::isfinite(f[k])) {
+        sum += f[k];
+        sum2 += f[k] * f[k];
+        ++m;
+      }
+    const double sd = m > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / m) / (m - 1))) : 0.0;
+    s.set("output", output_block(mean, span, ex ? ex->rpm_now : 0.0));
+    s.set("mass_flow_kg_per_h", mean);
+    s.set("mass_flow_std_kg_per_h", sd);
+    s.set("mass_flow_intervals", m);
+    Summary w;
+    w.set("start_s", window_time0_);
+    w.set("end_s", window_time1_);
+    w.set("section_x_m", flow_->position());
+    w.set("section_LD", flow_->position() / barrel_diameter_);
+    s.set("mass_flow_window", w);
+    const double rpm = ex ? ex->rpm_now : 0.0;
+    s.set("specific_output_kg_per_h_per_rpm",
+          rpm != 0 ? mean / std::abs(rpm) : std::numeric_limits<double>::quiet_NaN());
+  }
+  if (along_ && along_->observations() > 0) {
+    const auto d = along_->result();
+    const auto& pk = d.column("packing_fraction").values;
+    const auto& vol = along_->bin_volume();
+    double sv = 0, vv = 0;
+    for (std::size_t k = 0; k < pk.size(); ++k) {
+      sv += pk[k] * vol[k];
+      vv += vol[k];
+    }
+    s.set("packing_fraction_mean", vv > 0 ? sv / vv : 0.0);
+  }
+  if (window_obs_ > 0) {
+    Summary w;
+    w.set("complete", windows_.size());
+    w.set("observations_each", window_obs_);
+    w.set("start_s", windows_time_first());
+    w.set("end_s", windows_time_last());
+    s.set("transition_windows", w);
+  }
+  if (coord_window_n_ > 0) {
+    double mean = 0;
+    for (std::size_t k = 0; k < coord_window_.size(); ++k)
+      mean += static_cast<double>(k) * coord_window_[k] / static_cast<double>(coord_window_n_);
+    s.set("coordination_mean_window", mean);
+  }
+}
+
+void Measurements::save(CheckpointMeta& m) const {
+  m.reals["obs.turned_rad"] = turned_;
+  m.reals["obs.idle_s"] = idle_;
+  m.reals["obs.next_snapshot_rad"] = next_snapshot_rad_;
+  m.integers["obs.first"] = first_ ? 1 : 0;
+  m.arrays["obs.flow"] = {flow_mass_prev_, flow_time_prev_, flow_prev_valid_ ? 1.0 : 0.0,
+                          window_mass0_,   window_time0_,   window_mass1_,
+                          window_time1_,   window_open_ ? 1.0 : 0.0,
+                          torque_sum_prev_, power_sum_prev_, time_prev_,
+                          static_cast<double>(coord_window_n_)};
+  m.arrays["obs.speed"] = {speed_interval_max_, speed_run_max_, speed_run_max_time_};
+  m.arrays["obs.times"] = times_;
+  for (std::size_t k = 0; k < kNSeries; ++k) m.arrays[std::string("obs.series.") + kSeries[k].name] = series_[k];
+  m.arrays["obs.packing_by_turn"] = packing_by_turn_;
+  m.arrays["obs.coord_start"] = coord_start_;
+  m.arrays["obs.coord_window"] = coord_window_;
+  if (along_) m.arrays["obs.along"] = along_->save_sums();
+  if (across_) m.arrays["obs.across"] = across_->save_sums();
+  m.reals["obs.window_start_s"] = window_start_;
+  if (window_obs_ > 0) {
+    // Per window (complete ones, then the one being filled): time, mass, turns at the first and
+    // last observation; the profiles' sums under their own names.
+    std::vector<double> meta = {static_cast<double>(windows_.size()), window_now_ ? 1.0 : 0.0};
+    auto put = [&](const TransitionWindow& w, const std::string& name) {
+      meta.insert(meta.end(), {w.time_first, w.time_last, w.mass_first, w.mass_last,
+                               w.turns_first, w.turns_last});
+      m.arrays[name] = w.profile.save_sums();
+    };
+    for (std::size_t k = 0; k < windows_.size(); ++k) put(windows_[k], fmt::format("obs.window.{}", k));
+    if (window_now_) put(*window_now_, "obs.window.now");
+    m.arrays["obs.windows"] = std::move(meta);
+  }
+}
+
+void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path& file) {
+  auto array = [&](const std::string& k) -> const std::vector<double>& {
+    const auto it = m.arrays.find(k);
+    if (it == m.arrays.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
+                                    "older feedzone?)",
+                                    file.string(), k)});
+    return it->second;
+  };
+  auto real = [&](const std::string& k) {
+    const auto it = m.reals.find(k);
+    if (it == m.reals.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
+    return it->second;
+  };
+  turned_ = real("obs.turned_rad");
+  idle_ = real("obs.idle_s");
+  next_snapshot_rad_ = real("obs.next_snapshot_rad");
+  first_ = m.integers.at("obs.first") != 0;
+  const auto& f = array("obs.flow");
+  if (f.size() != 12) throw InputError({fmt::format("{}: observer state obs.flow is damaged", file.string())});
+  flow_mass_prev_ = f[0];
+  flow_time_prev_ = f[1];
+  flow_prev_valid_ = f[2] != 0;
+  window_mass0_ = f[3];
+  window_time0_ = f[4];
+  window_mass1_ = f[5];
+  window_time1_ = f[6];
+  window_open_ = f[7] != 0;
+  torque_sum_prev_ = f[8];
+  power_sum_prev_ = f[9];
+  time_prev_ = f[10];
+  coord_window_n_ = static_cast<std::size_t>(f[11]);
+  times_ = array("obs.times");
+  for (std::size_t k = 0; k < kNSeries; ++k) {
+    const std::string key = std::string("obs.series.") + kSeries[k].name;
+    // A checkpoint written before the speed column existed: its earlier rows are unknown (NaN).
+    if (k == series_index("max_pellet_speed_m_s") && !m.arrays.count(key))
+      series_[k].assign(times_.size(), std::numeric_limits<double>::quiet_NaN());
+    else
+      series_[k] = array(key);
+  }
+  if (const auto it = m.arrays.find("obs.speed"); it != m.arrays.end() && it->second.size() == 3) {
+    speed_interval_max_ = it->second[0];
+    speed_run_max_ = it->second[1];
+    speed_run_max_time_ = it->second[2];
+  }
+  packing_by_turn_ = array("obs.packing_by_turn");
+  coord_start_ = array("obs.coord_start");
+  coord_window_ = array("obs.coord_window");
+  if (along_) along_->load_sums(array("obs.along"));
+  if (across_) across_->load_sums(array("obs.across"));
+  if (const auto it = m.reals.find("obs.window_start_s"); it != m.reals.end())
+    window_start_ = it->second;
+  windows_.clear();
+  window_now_.reset();
+  if (window_obs_ > 0 && along_) {
+    const auto& meta = array("obs.windows");
+    const auto n = meta.size() >= 2 ? static_cast<std::size_t>(meta[0]) : 0;
+    const bool now = meta.size() >= 2 && meta[1] != 0;
+    if (meta.size() != 2 + 6 * (n + (now ? 1 : 0)))
+      throw InputError({fmt::format("{}: observer state obs.windows is damaged", file.string())});
+    auto take = [&](std::size_t k, const std::string& name) {
+      TransitionWindow w{*along_, meta[2 + 6 * k], meta[3 + 6 * k], meta[4 + 6 * k],
+                         meta[5 + 6 * k], meta[6 + 6 * k], meta[7 + 6 * k]};
+      w.profile.load_sums(array(name));
+      return w;
+    };
+    for (std::size_t k = 0; k < n; ++k) windows_.push_back(take(k, fmt::format("obs.window.{}", k)));
+    if (now) window_now_ = take(n, "obs.window.now");
+  }
+}
+
+}  // namespace fz::coupling

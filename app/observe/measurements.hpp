@@ -1,0 +1,174 @@
+// The run's observers: what `feedzone run` measures while a case runs, at its own
+// interval (every output.observe_every_deg of screw rotation, the seed's 90 degrees; every
+// output.observe_interval_s while the screw stands still or in a scene without one), reading the
+// state only:
+//   - time series: pellets in the domain, kinetic energy, output rate through the cross-section
+//     at output.flow_section_LD (net mass crossing it, dem/observers/section_flow.hpp), screw
+//     torque and drive power over the interval, barrel load, mean coordination number, packing
+//     fraction of each turn of the channel (the seed's "solids pulsing"), largest overlap,
+//     largest pellet speed over the interval;
+//   - profiles along the channel (bins of output.profile_bin_rad) and across it at
+//     output.across_LD (dem/observers/channel_profile.hpp), averaged over the window (the part of
+//     the run after output.average_start_fraction of its duration): packing, velocities in the
+//     barrel and the screw frame with their fluctuations, coordination, Love–Weber stress;
+//   - the coordination distribution at the run's first step and averaged over the window
+//     (seed Fig 9);
+//   - pellet snapshots every output.snapshot_every_turns (app/output/snapshots.hpp);
+//   - with [coupling]: the transition windows, consecutive along-channel profiles of
+//     coupling.window_revolutions turns each inside the averaging window (the last
+//     coupling.windows complete ones kept), each with the mass that crossed the flow section,
+//     for the transition detector and the hand-off (docs/coupling.md §5).
+// At the end: DIR/results.h5, DIR/results.xmf and the summary keys. The accumulated state goes
+// into every checkpoint (CheckpointMeta::arrays), so a resumed run's results equal an
+// uninterrupted run's. Layout of the files: docs/results.md.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/config/case.hpp"
+#include "app/output/checkpoint.hpp"
+#include "app/output/results_file.hpp"
+#include "app/output/summary.hpp"
+#include "coupling/transition/transition_detector.hpp"
+#include "dem/engine/system.hpp"
+#include "dem/observers/channel_profile.hpp"
+#include "dem/observers/helical_coordinates.hpp"
+#include "dem/observers/section_flow.hpp"
+
+namespace fz::coupling {
+
+struct ExtruderScene;
+class SnapshotWriter;
+
+// One transition window: the along-channel profile over its observations, and the flow
+// section's reading (mass beyond it, dem/observers/section_flow.hpp) at its first and last one.
+struct TransitionWindow {
+  dem::ChannelProfile profile;
+  double time_first = 0, time_last = 0;  // [s]
+  double mass_first = 0, mass_last = 0;  // mass beyond the flow section [kg] (NaN: no section)
+  double turns_first = 0, turns_last = 0;  // screw turns since the run's start at those
+};
+
+class Measurements {
+ public:
+  // t_begin, t_end: the simulated times the run covers [s]. Throws InputError for an output key
+  // the scene cannot honour (a flow section or an across-channel window outside the screw).
+  Measurements(const Case& c, const dem::System& sys, const ExtruderScene* ex, double t_begin,
+               double t_end);
+  ~Measurements();
+
+  // Call before each step with the screw rotation the step will make (|ω| dt, 0 when standing
+  // still): asks the system to record that step's contacts when the step ends at an observation.
+  void before_step(dem::System& sys, double turn);
+  // Call after each step with the same rotation: observes when due, writes snapshots when due.
+  void after_step(const dem::System& sys, const ExtruderScene* ex, double turn);
+
+  // Snapshots go into this run folder (the staging folder); none are written until it is set.
+  void set_folder(const std::filesystem::path& run_folder, std::uint64_t resumed_step);
+
+  // The latest per-interval output rate [kg/h] (for the progress line); NaN before the second
+  // observation or without a flow section.
+  double last_mass_flow_kg_per_h() const;
+
+  // End of the run: the last snapshot, results.h5, results.xmf, and the summary keys.
+  void finish(const dem::System& sys, const ExtruderScene* ex, Summary& s,
+              const std::filesystem::path& folder);
+
+  // Everything accumulated so far, for checkpoints; restore() takes it back (same case).
+  void save(CheckpointMeta& m) const;
+  void restore(const CheckpointMeta& m, const std::filesystem::path& file);
+
+  // The results.h5 tables (also for tests).
+  std::vector<Table> tables() const;
+  const std::vector<double>& time_series(const std::string& name) const;
+  std::size_t observations() const { return times_.size(); }
+  const dem::ChannelProfile* along() const { return along_ ? &*along_ : nullptr; }
+  const dem::ChannelProfile* across() const { return across_ ? &*across_ : nullptr; }
+
+  // Transition windows ([coupling] only; empty otherwise): the complete ones, oldest first, at
+  // most coupling.windows. A window is complete after observations_per_window() observations
+  // = coupling.window_revolutions turns at output.observe_every_deg (at least one).
+  const std::vector<TransitionWindow>& transition_windows() const { return windows_; }
+  std::size_t observations_per_window() const { return window_obs_; }
+  // The windows as the detector reads them (coupling/transition/transition_detector.hpp): bin
+  // centre x (x_centre), width b ds along x, packing, coordination, pressure, and the
+  // down-channel fluctuation v_screw_down_rms / |v_screw_down|.
+  std::vector<AxialProfile> axial_profiles() const;
+  // Net mass flow through the flow section over the span of the complete windows [kg/s]: mass
+  // beyond it at the last window's last observation less at the first window's first, over the
+  // time between. NaN without two observations or without a flow section.
+  double windows_mass_flow() const;
+  double windows_time_first() const;  // [s], NaN without windows
+  double windows_time_last() const;
+  // The window-mean value of the along-channel profile's bin nearest x [m]: packing fraction and
+  // axial stress -sigma_xx (compression positive, Love–Weber) [Pa]. NaN without windows.
+  struct BinValues {
+    std::size_t bin = 0;
+    double x_centre = 0, packing = 0, axial_stress = 0, coordination = 0;
+  };
+  BinValues window_mean_at(double x) const;
+  // The window-mean profile (columns as ChannelProfile::result()'s, means over the windows of
+  // the per-window values, NaN bins skipped), for results.h5.
+  Table window_mean_table() const;
+
+  // Two-way coupling: the averaging window restarts now (t [s]): profiles, coordination window,
+  // mass-flow window and transition windows are cleared; the time series go on.
+  void restart_averaging(double t);
+  // An extra results.h5 table (the coupling's), written by finish() after the observers' own.
+  void add_table(Table t) { extra_tables_.push_back(std::move(t)); }
+
+ private:
+  double phase(double turned, double idle) const;
+  void observe(const dem::System& sys, const ExtruderScene* ex);
+  void snapshot(const dem::System& sys);
+  std::vector<double> coordination_per_particle(const dem::System& sys) const;
+
+  // Settings.
+  double every_rad_ = 0, interval_s_ = 0, window_start_ = 0, snapshot_rad_ = 0;
+  double t_begin_ = 0, t_end_ = 0;
+  double steady_tolerance_ = 0.05;  // output.steady_tolerance
+
+  // The headline output over the window (summary.json "output", app/observe/steady_output.hpp).
+  Summary output_block(double mean_kg_per_h, double span_s, double rpm) const;
+  // DIR/time_series.csv: the time series of results.h5 as a table.
+  void write_time_series_csv(const std::filesystem::path& file) const;
+  double barrel_diameter_ = 0;
+  std::vector<std::size_t> screw_walls_;
+  std::optional<std::size_t> barrel_wall_;
+  // Observers.
+  std::optional<dem::HelicalFrame> frame_;
+  std::optional<dem::SectionFlow> flow_;
+  std::optional<dem::ChannelProfile> along_, across_, per_turn_;
+  // Schedule.
+  double turned_ = 0, idle_ = 0;  // screw rotation [rad] and standing time [s] since the start
+  bool pending_ = false;          // this step ends at an observation
+  bool first_ = true;             // the run's first step is observed (the start state)
+  double next_snapshot_rad_ = 0;
+  // Accumulated.
+  std::vector<double> times_;
+  std::vector<std::vector<double>> series_;  // by kSeries column
+  std::vector<double> packing_by_turn_;      // observations x turns, row-major
+  std::size_t turns_ = 0;
+  double flow_mass_prev_ = 0, flow_time_prev_ = 0;
+  bool flow_prev_valid_ = false;
+  double window_mass0_ = 0, window_time0_ = 0, window_mass1_ = 0, window_time1_ = 0;
+  bool window_open_ = false;
+  double torque_sum_prev_ = 0, power_sum_prev_ = 0, time_prev_ = 0;
+  double speed_interval_max_ = 0;  // largest pellet speed since the last observation [m/s]
+  double speed_run_max_ = 0, speed_run_max_time_ = 0;  // over the run, and when [s]
+  std::vector<double> coord_start_, coord_window_;
+  std::size_t coord_window_n_ = 0;
+  std::unique_ptr<SnapshotWriter> snapshots_;
+  // Transition windows.
+  std::size_t window_obs_ = 0, max_windows_ = 0;  // 0: no windows
+  double window_bin_width_ = 0;                   // b ds [m]
+  std::vector<TransitionWindow> windows_;         // complete, oldest first
+  std::optional<TransitionWindow> window_now_;    // being filled
+  std::vector<Table> extra_tables_;
+};
+
+}  // namespace fz::coupling

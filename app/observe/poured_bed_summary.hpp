@@ -1,0 +1,13 @@
+// summary.json's `bed` block for a run without a screw whose pellets lie in a vertical cylinder on
+// a floor (cases/pour.toml): the bed's bulk density, packing and surface slope, the figures a user
+// compares with a bench pour to calibrate the rolling friction (docs/contact-laws.md).
+#pragma once
+#include "app/output/summary.hpp"
+#include "dem/engine/system.hpp"
+
+namespace fz::coupling {
+
+// Adds `bed` to s when the scene has such a bed (dem/observers/poured_bed.hpp); else nothing.
+void report_poured_bed(const dem::System& sys, Summary& s);
+
+}  // namespace fz::coupling

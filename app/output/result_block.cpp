@@ -1,0 +1,71 @@
+// The closing result lines of a run (result_block.hpp).
+#include "app/output/result_block.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <vector>
+
+namespace fz::coupling {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+// The number at a dotted path, NaN when absent, null or not a number.
+double at(const ojson& j, std::initializer_list<const char*> path) {
+  const ojson* cur = &j;
+  for (const char* k : path) {
+    if (!cur->is_object() || !cur->contains(k)) return std::nan("");
+    cur = &(*cur)[k];
+  }
+  return cur->is_number() ? cur->get<double>() : std::nan("");
+}
+
+}  // namespace
+
+std::string result_block(const ojson& s, const std::filesystem::path& dir) {
+  std::vector<std::string> lines;
+  const bool has_output = s.contains("output") && s["output"].is_object();
+  if (has_output) {
+    const ojson& o = s["output"];
+    const double q = at(s, {"output", "kg_per_h"});
+    if (std::isfinite(q)) {
+      lines.push_back(fmt::format(
+          "output {:.4g} ± {:.2g} kg/h (standard error, {} intervals) at {:.3g} L/D over "
+          "{:.4g}-{:.4g} s",
+          q, at(s, {"output", "standard_error_kg_per_h"}), o.value("intervals", 0),
+          at(s, {"output", "section_LD"}), at(s, {"output", "window_start_s"}),
+          at(s, {"output", "window_end_s"})));
+      lines.push_back(o.value("verdict", std::string("not steady")));
+      const double so = at(s, {"output", "specific_output_kg_per_h_per_rpm"});
+      const double se = at(s, {"output", "specific_energy_kWh_per_kg"});
+      std::string spec;
+      if (std::isfinite(so)) spec = fmt::format("specific output {:.4g} kg/h/rpm", so);
+      if (std::isfinite(se))
+        spec += fmt::format("{}specific energy {:.3g} kWh/kg", spec.empty() ? "" : ", ", se);
+      if (!spec.empty()) lines.push_back(spec);
+    } else {
+      lines.push_back(o.value("verdict", std::string("no output figure")));
+    }
+  }
+  const double pk = at(s, {"packing_fraction_mean"}), z = at(s, {"coordination_mean_window"});
+  if (std::isfinite(pk) || std::isfinite(z))
+    lines.push_back(fmt::format("packing {:.3f}, coordination {:.2f} over the averaging window", pk, z));
+  if (s.contains("transition_location_LD")) {
+    const double x = at(s, {"transition_location_LD"});
+    if (std::isfinite(x))
+      lines.push_back(fmt::format(
+          "transition at {:.3g} ± {:.2g} L/D; pressure {:.4g} Pa there, {:.4g} Pa at the section's end",
+          x, at(s, {"transition_uncertainty_LD"}), at(s, {"pressure_at_transition_Pa"}),
+          at(s, {"pressure_end_Pa"})));
+    else
+      lines.push_back("no transition inside the DEM's domain (summary.json coupling.transition says why)");
+  }
+  lines.push_back(fmt::format("files: {} (summary.json, results.h5, time_series.csv{})",
+                              dir.string(), has_output ? ", figures/" : ""));
+  std::string out;
+  for (std::size_t k = 0; k < lines.size(); ++k)
+    out += fmt::format("{}{}\n", k == 0 ? "result: " : "        ", lines[k]);
+  return out;
+}
+
+}  // namespace fz::coupling

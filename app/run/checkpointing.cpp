@@ -1,0 +1,382 @@
+// Starting a run from a checkpoint, writing checkpoints during it, and `--resume` (see
+// checkpointing.hpp).
+#include "app/run/checkpointing.hpp"
+#include "app/observe/measurements.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <toml++/toml.h>
+
+#include "app/scene/extruder_scene.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/version.hpp"
+
+namespace fz::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+CheckpointData read_or_refuse(const fs::path& file) {
+  try {
+    return read_checkpoint(file);
+  } catch (const CheckpointError& e) {
+    throw InputError({e.what()});
+  }
+}
+
+template <class Map>
+auto required(const Map& m, const char* key, const fs::path& file) {
+  const auto it = m.find(key);
+  if (it == m.end())
+    throw InputError({fmt::format(
+        "{}: the checkpoint has no /driver attribute {}: it was not written by `feedzone run`, "
+        "so it cannot be resumed (start a run from it with `feedzone run CASE --from FILE`)",
+        file.string(), key)});
+  return it->second;
+}
+
+// The keys that shape the walls a checkpoint's pellets and contacts sit against. A run from a
+// checkpoint made in another scene would restore pellets inside walls (or contacts with walls that
+// are not there), so a difference is refused by key, before restoring.
+constexpr const char* kSceneKeys[] = {
+    "barrel.diameter",  "screw.channel_depth", "screw.lead",      "screw.flight_thickness",
+    "screw.flight_thickness_kind", "screw.flights", "screw.length", "hopper.position",
+    "hopper.length",    "hopper.width",        "hopper.height"};
+
+void refuse_other_scene(const CheckpointData& data, const fs::path& file, const Case& c) {
+  toml::table saved;
+  try {
+    saved = toml::parse(data.meta.case_text);
+  } catch (const toml::parse_error&) {
+    return;  // no readable case in the file (not written by `feedzone run`): restore decides
+  }
+  std::string diff;
+  for (const char* key : kSceneKeys) {
+    if (!c.has(key)) continue;
+    const auto node = saved.at_path(key);
+    if (!node) continue;
+    std::string here, there;
+    bool same = true;
+    if (const auto v = node.value<double>()) {
+      const double now = c.real(key);
+      same = std::abs(now - *v) <= 1e-12 * std::max(std::abs(now), std::abs(*v));
+      here = fmt::format("{}", now), there = fmt::format("{}", *v);
+    } else if (const auto t = node.value<std::string>()) {
+      same = c.text(key) == *t;
+      here = c.text(key), there = *t;
+    }
+    if (!same)
+      diff += fmt::format("{}{} = {} in the checkpoint, {} in the case ({})",
+                          diff.empty() ? "" : "; ", key, there, here, c.where(key));
+  }
+  if (!diff.empty())
+    throw InputError({fmt::format(
+        "{}: the checkpoint was made in another scene: {}. A run from a checkpoint continues "
+        "its pellets against the same barrel, screw and hopper; make a pre-fill for this "
+        "geometry instead",
+        file.string(), diff)});
+}
+
+// Restores data into the scene, refusing what does not fit it.
+void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c) {
+  refuse_other_scene(data, file, c);
+  const auto& st = data.state;
+  if (data.meta.law != scene.law || st.contacts.law != scene.law)
+    throw InputError({fmt::format(
+        "{}: the checkpoint's contact law is '{}' but the case's is '{}' ({}); a run can only "
+        "continue with the law its contact histories belong to",
+        file.string(), data.meta.law, scene.law, c.where("contact.law"))});
+  if (st.wall_angle.size() != scene.system.walls().size())
+    throw InputError({fmt::format(
+        "{}: the checkpoint has {} wall(s) but the case's scene has {}; a run can only continue "
+        "in a scene with the same walls",
+        file.string(), st.wall_angle.size(), scene.system.walls().size())});
+  try {
+    scene.system.restore_state(st);
+  } catch (const std::exception& e) {
+    throw InputError(
+        {fmt::format("{}: cannot restore it into the case's scene: {}", file.string(), e.what())});
+  }
+}
+
+// The extruder driver's state (app/scene/extruder_scene.hpp) under "extruder.*" names: what
+// advance() reads to decide the feed batches, the speed and the pre-fill's stop and settling, and
+// the sums its summary reports, so that a resumed extruder run continues exactly.
+void save_extruder(const ExtruderScene& ex, CheckpointMeta& m) {
+  m.reals["extruder.t_start_s"] = ex.t_start;
+  m.reals["extruder.turned_rad"] = ex.turned;
+  m.reals["extruder.rpm_now"] = ex.rpm_now;
+  m.reals["extruder.stop_time_s"] = ex.stop_time;
+  m.reals["extruder.settled_time_s"] = ex.settled_time;
+  m.reals["extruder.torque_sum_Nms"] = ex.torque_sum;
+  m.reals["extruder.power_sum_J"] = ex.power_sum;
+  m.reals["extruder.rotating_time_s"] = ex.rotating_time;
+  m.reals["extruder.torque_now_Nm"] = ex.torque_now;
+  m.integers["extruder.stopped"] = ex.stopped ? 1 : 0;
+  m.integers["extruder.settled"] = ex.settled ? 1 : 0;
+  m.integers["extruder.steps_run"] = static_cast<std::int64_t>(ex.steps_run);
+  m.integers["extruder.escaped"] = static_cast<std::int64_t>(ex.guard.count());
+  m.integers["extruder.escape_checks"] =
+      static_cast<std::int64_t>(ex.guard.checks() + ex.escape_checks_before);
+  m.integers["extruder.discharged_at_start"] = static_cast<std::int64_t>(ex.discharged_at_start);
+  m.integers["extruder.crossings_at_start"] = ex.crossings_at_start;
+  if (ex.feed) {
+    m.rng_state = ex.feed->rng().state();
+    m.rng_in_use = true;
+    m.integers["extruder.feed_inserted"] = static_cast<std::int64_t>(ex.feed->inserted());
+  }
+}
+
+void restore_extruder(ExtruderScene& ex, const CheckpointMeta& m, const fs::path& file) {
+  const auto real = [&](const char* k) { return required(m.reals, k, file); };
+  const auto integer = [&](const char* k) { return required(m.integers, k, file); };
+  if (integer("extruder.escaped") > 0)
+    throw InputError({fmt::format(
+        "{}: {} pellet(s) had escaped through the walls before this checkpoint; the run failed "
+        "and is not resumed (start a new one from it with --from if that is wanted)",
+        file.string(), integer("extruder.escaped"))});
+  ex.t_start = real("extruder.t_start_s");
+  ex.turned = real("extruder.turned_rad");
+  ex.rpm_now = real("extruder.rpm_now");
+  ex.stop_time = real("extruder.stop_time_s");
+  ex.settled_time = real("extruder.settled_time_s");
+  ex.torque_sum = real("extruder.torque_sum_Nms");
+  ex.power_sum = real("extruder.power_sum_J");
+  ex.rotating_time = real("extruder.rotating_time_s");
+  ex.torque_now = real("extruder.torque_now_Nm");
+  ex.stopped = integer("extruder.stopped") != 0;
+  ex.settled = integer("extruder.settled") != 0;
+  ex.steps_run = static_cast<std::uint64_t>(integer("extruder.steps_run"));
+  // Kept since format 2 was written by later versions; absent ones count from zero.
+  const auto optional = [&](const char* k) {
+    const auto it = m.integers.find(k);
+    return it == m.integers.end() ? std::int64_t{0} : it->second;
+  };
+  ex.escape_checks_before = static_cast<std::uint64_t>(optional("extruder.escape_checks"));
+  ex.discharged_at_start = static_cast<std::uint64_t>(optional("extruder.discharged_at_start"));
+  ex.crossings_at_start = optional("extruder.crossings_at_start");
+  if (ex.feed) {
+    if (!m.rng_in_use)
+      throw InputError({fmt::format("{}: the case feeds pellets but the checkpoint has no feed "
+                                    "generator state",
+                                    file.string())});
+    ex.feed->rng().set_state(m.rng_state);
+    ex.feed->set_inserted(static_cast<std::uint64_t>(integer("extruder.feed_inserted")));
+  }
+}
+
+}  // namespace
+
+RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps) {
+  RunSpan span;
+  span.end_step = steps;
+  if (!opt.resume_file.empty()) {
+    const CheckpointData data = read_or_refuse(opt.resume_file);
+    restore(scene, data, opt.resume_file, c);
+    const auto& m = data.meta;
+    span.start_step = static_cast<std::uint64_t>(required(m.integers, "start_step", opt.resume_file));
+    span.end_step = static_cast<std::uint64_t>(required(m.integers, "end_step", opt.resume_file));
+    span.ke_max = required(m.reals, "kinetic_energy_max_J", opt.resume_file);
+    if (const auto it = m.strings.find("started_from"); it != m.strings.end())
+      span.started_from = it->second;
+    span.restored = opt.resume_file;
+    span.restored_time = data.state.time;
+    span.restored_steps = data.state.steps;
+    span.resumed = true;
+    span.resumed_meta = m;
+    if (const auto it = m.integers.find("contacts_final"); it != m.integers.end())
+      span.contacts_saved = it->second;
+    if (const auto it = m.integers.find("wall_contacts_final"); it != m.integers.end())
+      span.wall_contacts_saved = it->second;
+    if (const auto it = m.integers.find("neighbour_rebuilds"); it != m.integers.end())
+      span.rebuilds_offset =
+          it->second - static_cast<std::int64_t>(scene.system.stats().rebuilds);
+    if (scene.extruder) restore_extruder(*scene.extruder, m, opt.resume_file);
+  } else if (!opt.from.empty()) {
+    const CheckpointData data = read_or_refuse(opt.from);
+    restore(scene, data, opt.from, c);
+    span.start_step = data.state.steps;
+    span.end_step = data.state.steps + steps;
+    span.started_from = opt.from.string();
+    span.restored = opt.from;
+    span.restored_time = data.state.time;
+    // A new run from the saved state: the screw speed schedule and the feed count from here,
+    // and its throughput from the pellets that leave in this run.
+    if (scene.extruder) {
+      scene.extruder->t_start = data.state.time;
+      scene.extruder->discharged_at_start = scene.system.ledger().discharged;
+      scene.extruder->crossings_at_start =
+          static_cast<std::int64_t>(scene.system.ledger().period_crossings);
+    }
+  }
+  return span;
+}
+
+Checkpointer::Checkpointer(const Case& c, const RunOptions& opt, const DemScene& scene,
+                           const RunSpan& span, fs::path file, fs::path dir)
+    : opt_(opt), scene_(scene), span_(span), file_(std::move(file)), dir_(std::move(dir)) {
+  meta_.feedzone_version = fz::version;
+  meta_.case_path = opt.case_path.empty() ? c.file().string() : opt.case_path;
+  meta_.case_hash = c.hash();
+  meta_.case_text = c.resolved_toml();
+  meta_.law = scene.law;
+  meta_.rng_in_use = false;  // the extruder's feed sets it (save_extruder)
+  meta_.integers["start_step"] = static_cast<std::int64_t>(span.start_step);
+  meta_.integers["end_step"] = static_cast<std::int64_t>(span.end_step);
+  meta_.integers["threads"] = omp_get_max_threads();
+  meta_.reals["dt_s"] = scene.time_step.dt;
+  // A resume continues the run's intent: one started with --force replaces the old folder too.
+  meta_.integers["force"] = opt.force ? 1 : 0;
+  if (!span.started_from.empty()) meta_.strings["started_from"] = span.started_from;
+  const double interval = c.real("output.checkpoint_interval");
+  if (interval > 0)
+    interval_steps_ =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / scene.time_step.dt)));
+  std::error_code ec;
+  if (!opt.resume_file.empty() && fs::equivalent(opt.resume_file, file_, ec)) {
+    last_step_ = scene.system.steps();  // the staging folder's checkpoint is the last good one
+    last_time_ = span.restored_time;
+  }
+}
+
+std::uint64_t Checkpointer::next_step(std::uint64_t now) const {
+  if (interval_steps_ == 0) return std::numeric_limits<std::uint64_t>::max();
+  const std::uint64_t done = now > span_.start_step ? now - span_.start_step : 0;
+  return span_.start_step + (done / interval_steps_ + 1) * interval_steps_;
+}
+
+void Checkpointer::at(const dem::System& sys, double ke_max, bool final) {
+  const std::uint64_t now = sys.steps();
+  const bool due = interval_steps_ > 0 && now > span_.start_step &&
+                   (now - span_.start_step) % interval_steps_ == 0;
+  if (!due && !final) return;
+  if (now != last_step_) write(sys, ke_max);
+  if (!final && opt_.after_checkpoint) opt_.after_checkpoint(sys);
+}
+
+void Checkpointer::now(const dem::System& sys, double ke_max) {
+  if (sys.steps() != last_step_) write(sys, ke_max);
+}
+
+void Checkpointer::write(const dem::System& sys, double ke_max) {
+  const auto t0 = std::chrono::steady_clock::now();
+  meta_.reals["kinetic_energy_max_J"] = ke_max;
+  meta_.reals["checkpoint_interval_s"] = static_cast<double>(interval_steps_) * sys.settings().dt;
+  meta_.integers["neighbour_rebuilds"] =
+      static_cast<std::int64_t>(sys.stats().rebuilds) + span_.rebuilds_offset;
+  const bool stepped = sys.steps() != span_.restored_steps || !span_.resumed;
+  meta_.integers["contacts_final"] =
+      stepped ? static_cast<std::int64_t>(sys.stats().contacts) : span_.contacts_saved;
+  meta_.integers["wall_contacts_final"] =
+      stepped ? static_cast<std::int64_t>(sys.stats().wall_contacts) : span_.wall_contacts_saved;
+  if (scene_.extruder) save_extruder(*scene_.extruder, meta_);
+  if (scene_.measurements) scene_.measurements->save(meta_);
+  write_checkpoint(file_, sys.save_state(), meta_);
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  last_step_ = sys.steps();
+  last_time_ = sys.time();
+}
+
+std::string Checkpointer::explain(const std::string& why, const dem::System& sys,
+                                  bool repeats) const {
+  const std::string stopped =
+      fmt::format("{} (stopped at t = {:.6g} s, step {})", why, sys.time(), sys.steps());
+  if (!written())
+    return fmt::format(
+        "{}; no checkpoint was written before it stopped (output.checkpoint_interval = 0 writes "
+        "one only at the end)",
+        stopped);
+  if (repeats)
+    return fmt::format(
+        "{}; the last good checkpoint is {} (t = {:.6g} s, step {}). A resume would reach the same "
+        "stop: change the key the message names and start from that checkpoint with `feedzone run "
+        "{} --from {} --set KEY=VALUE` (a new run of run.duration from there)",
+        stopped, file_.string(), last_time_, last_step_, meta_.case_path, file_.string());
+  return fmt::format(
+      "{}; the last good checkpoint is {} (t = {:.6g} s, step {}): continue the run with "
+      "`feedzone run --resume {}`",
+      stopped, file_.string(), last_time_, last_step_, dir_.string());
+}
+
+int resume_run(const fs::path& given, RunOptions opt) {
+  fs::path dir = given;
+  if (!dir.has_filename()) dir = dir.parent_path();
+  fs::path file;
+  std::error_code ec;
+  if (fs::exists(staging_path(dir) / "checkpoint.h5", ec)) {
+    file = staging_path(dir) / "checkpoint.h5";
+  } else if (fs::exists(dir / "checkpoint.h5", ec)) {
+    file = dir / "checkpoint.h5";
+    const std::string s = dir.string();
+    if (s.size() > 8 && s.ends_with(".partial")) {
+      dir = s.substr(0, s.size() - 8);  // given the staging folder itself
+    } else {
+      opt.force = true;  // the run's own folder: replaced by the continued run
+    }
+  } else {
+    throw InputError({fmt::format(
+        "{}: no checkpoint to resume from: neither {} nor {} exists", given.string(),
+        (staging_path(dir) / "checkpoint.h5").string(), (dir / "checkpoint.h5").string())});
+  }
+
+  RunLock::refuse_if_held(dir);  // a live run is not resumed under its feet
+  const CheckpointData data = read_or_refuse(file);
+  const auto end_step = static_cast<std::uint64_t>(required(data.meta.integers, "end_step", file));
+  // The staging folder's final checkpoint of a run whose last writes (summary, results) failed:
+  // resuming writes them again from it. A committed run's is finished.
+  const bool in_staging = file.parent_path() == staging_path(dir);
+  if (data.state.steps >= end_step && !in_staging)
+    throw InputError({fmt::format(
+        "{}: this run finished (t = {:.6g} s, step {}); nothing to resume. To run on from it: "
+        "`feedzone run CASE --from {}`",
+        file.string(), data.state.time, data.state.steps, file.string())});
+  if (const auto it = data.meta.integers.find("force"); it != data.meta.integers.end() && it->second)
+    opt.force = true;  // the run was started with --force: it still replaces the old folder
+  // A checkpoint being written when the run was killed: not part of the results.
+  for (const auto& de : fs::directory_iterator(file.parent_path(), ec))
+    if (de.path().filename().string().starts_with(file.filename().string() + ".tmp-"))
+      fs::remove(de.path(), ec);
+
+  // The case exactly as the run had it: its resolved text, validated again.
+  std::optional<Case> c;
+  try {
+    c.emplace(Case::from_text(data.meta.case_text, file.string() + " (its case)"));
+  } catch (const InputError& e) {
+    std::vector<std::string> errors{fmt::format(
+        "{}: the case stored in the checkpoint no longer validates (written by feedzone {}):",
+        file.string(), data.meta.feedzone_version)};
+    errors.insert(errors.end(), e.errors().begin(), e.errors().end());
+    throw InputError(errors);
+  }
+  if (c->hash() != data.meta.case_hash)
+    throw InputError({fmt::format(
+        "{}: the stored case resolves to hash {} here but {} when the run started (feedzone {} "
+        "then, {} now); the run cannot be continued exactly",
+        file.string(), c->hash(), data.meta.case_hash, data.meta.feedzone_version, fz::version)});
+  const auto threads = data.meta.integers.find("threads");
+  if (opt.threads == 0 && threads != data.meta.integers.end())
+    opt.threads = static_cast<int>(threads->second);
+  if (threads != data.meta.integers.end() && opt.threads != threads->second)
+    fmt::print("feedzone: note: the run started with {} thread(s) and continues with {}; the "
+               "result equals an uninterrupted run's only to rounding\n",
+               threads->second, opt.threads);
+  opt.out_dir = dir;
+  opt.resume_file = file;
+  opt.from.clear();
+  opt.case_path = data.meta.case_path;
+  fmt::print("feedzone: resuming {} from {} (t = {:.6g} s, step {} of {})\n", dir.string(),
+             file.string(), data.state.time, data.state.steps, end_step);
+  return run_case(*c, opt);
+}
+
+}  // namespace fz::coupling

@@ -1,0 +1,315 @@
+// The coupled run's set-up, its reading of one DEM run and its report (coupled_run.hpp).
+#include "app/run/coupled_run.hpp"
+
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+#include "app/run/plug_alone.hpp"
+
+namespace fz::coupling {
+
+namespace {
+
+Summary transition_summary(const TransitionResult& t) {
+  Summary s;
+  s.set("found", t.found);
+  s.set("describe", t.describe());
+  s.set("x_m", t.found ? t.x : kNaN);
+  s.set("x_LD", t.found ? t.x_over_d : kNaN);
+  s.set("turns", t.found ? t.turns : kNaN);
+  s.set("uncertainty_m", t.found ? t.uncertainty_x : kNaN);
+  s.set("uncertainty_LD", t.found ? t.uncertainty_x_over_d : kNaN);
+  s.set("half_bin_m", t.half_bin);
+  s.set("window_spread_m", t.window_spread);
+  s.set("windows", t.windows);
+  s.set("windows_found", t.windows_found);
+  Summary w;
+  for (std::size_t k = 0; k < t.window_x.size(); ++k)
+    w.set(std::to_string(k), t.window_x[k] ? *t.window_x[k] : kNaN);
+  s.set("window_x_m", w);
+  s.set("sustain_length_m", t.sustain_length);
+  s.set("max_packing", t.max_packing);
+  s.set("max_packing_x_m", t.max_packing_x);
+  s.set("max_coordination", t.max_coordination);
+  s.set("max_coordination_x_m", t.max_coordination_x);
+  return s;
+}
+
+Summary open_discharge_summary(const fz::plug::OpenDischarge& o, double bulk_density) {
+  Summary s;
+  s.set("mass_flow_kg_per_h", o.mass_flow * 3600);
+  s.set("specific_output_kg_per_h_per_rpm", o.specific_output);
+  s.set("conveying_angle_deg", o.conveying_angle * 180 / std::numbers::pi);
+  s.set("bulk_density_kg_per_m3", bulk_density);
+  return s;
+}
+
+}  // namespace
+
+CouplingSetup coupling_setup(const Case& c) {
+  CouplingSetup k;
+  k.criteria = transition_criteria(c);
+  k.settings = feed_section_settings(c);
+  try {
+    k.criteria.validate();
+    k.settings.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError({fmt::format("{}: [coupling]: {}", c.where("coupling"), e.what())});
+  }
+  k.scale = ChannelScale{c.real("barrel.diameter"), c.real("screw.lead"), 0.0};
+  k.dem_end = c.real("screw.length");
+  k.pellet_density = c.real("particles.density");
+  k.revolutions = static_cast<double>(c.integer("coupling.windows")) *
+                  c.real("coupling.window_revolutions");
+  // Where to hand over when no plug forms inside the DEM: the zone's upstream face, where the
+  // bed carries the back pressure by construction. Without a zone there is no such place: the
+  // run reports "none inside the DEM domain" and solves no plug section.
+  if (c.declared("back_pressure")) {
+    const auto bp = back_pressure_params(c);
+    k.settings.fallback_interface_position = bp.x_end - bp.zone_length;
+  }
+  // A persistent plug must hold to the DEM's end: the zone's upstream face, else the screw's end.
+  k.criteria.domain_end = k.settings.fallback_interface_position.value_or(k.dem_end);
+  plug_case_from(c, 0.0);  // the [plug*] inputs' own limits, as an InputError now
+  return k;
+}
+
+
+// The DEM's outcome from the observers' transition windows.
+DemRecord dem_outcome(const CouplingSetup& k, const Measurements& m, const Case& c) {
+  const auto profiles = m.axial_profiles();
+  if (profiles.empty())
+    throw InputError({fmt::format(
+        "{}: the run has no complete transition window: a window is coupling.window_revolutions "
+        "= {} turns ({} observations), inside the averaging window after "
+        "output.average_start_fraction = {} of run.duration; lengthen run.duration or shorten "
+        "the windows",
+        c.where("run.duration"), c.real("coupling.window_revolutions"),
+        m.observations_per_window(), c.real("output.average_start_fraction"))});
+  DemRecord r;
+  r.windows = profiles.size();
+  r.t_first = m.windows_time_first();
+  r.t_last = m.windows_time_last();
+  r.outcome.transition = detect_transition(profiles, k.criteria, k.scale);
+  if (r.outcome.transition.found) {
+    r.interface_x = r.outcome.transition.x;
+    r.source = "transition";
+  } else if (k.settings.fallback_interface_position) {
+    r.interface_x = *k.settings.fallback_interface_position;
+    r.source = "fallback";
+  } else {
+    r.source = "none";
+  }
+  r.bin = m.window_mean_at(std::isfinite(r.interface_x) ? r.interface_x : k.dem_end);
+  r.outcome.mass_flow = m.windows_mass_flow();
+  r.outcome.bulk_density = r.bin.packing * k.pellet_density;
+  r.outcome.interface_stress = r.bin.axial_stress;
+  return r;
+}
+
+// results.h5 tables of the coupling: the plug's pressure profile, the transition, the history.
+std::vector<Table> coupling_tables(const TransitionResult& t, const std::optional<HandoffResult>& h,
+                                   const std::vector<IterationRecord>& history) {
+  std::vector<Table> out;
+  Table tr;
+  tr.group = "coupling/transition";
+  std::vector<double> wx;
+  for (const auto& v : t.window_x) wx.push_back(v ? *v : kNaN);
+  tr.columns.push_back(Column::real("window_x_m", "m",
+                                    "transition per window (NaN: none in that window)", wx));
+  tr.reals["found"] = t.found ? 1.0 : 0.0;
+  tr.reals["x_m"] = t.found ? t.x : kNaN;
+  tr.reals["x_LD"] = t.found ? t.x_over_d : kNaN;
+  tr.reals["turns"] = t.found ? t.turns : kNaN;
+  tr.reals["uncertainty_m"] = t.found ? t.uncertainty_x : kNaN;
+  tr.reals["uncertainty_LD"] = t.found ? t.uncertainty_x_over_d : kNaN;
+  tr.reals["sustain_length_m"] = t.sustain_length;
+  tr.reals["max_packing"] = t.max_packing;
+  tr.reals["max_packing_x_m"] = t.max_packing_x;
+  tr.reals["max_coordination"] = t.max_coordination;
+  tr.reals["max_coordination_x_m"] = t.max_coordination_x;
+  tr.text["describe"] = t.describe();
+  out.push_back(std::move(tr));
+
+  if (h) {
+    Table p;
+    p.group = "plug/profile";
+    std::vector<double> x, l, P, rho, theta, v, depth, torque;
+    for (const auto& q : h->solution.profile) {
+      x.push_back(h->section_start + q.position);
+      l.push_back(q.position);
+      P.push_back(q.pressure);
+      rho.push_back(q.bulk_density);
+      theta.push_back(q.conveying_angle * 180 / std::numbers::pi);
+      v.push_back(q.axial_velocity);
+      depth.push_back(q.depth);
+      torque.push_back(q.screw_torque);
+    }
+    p.columns.push_back(Column::real("position_m", "m", "axial position from the drive end", x));
+    p.columns.push_back(Column::real("l_m", "m", "distance from the interface (the plug's l)", l));
+    p.columns.push_back(Column::real("pressure_Pa", "Pa", "plug pressure", P));
+    p.columns.push_back(Column::real("bulk_density_kg_per_m3", "kg/m^3", "plug bulk density", rho));
+    p.columns.push_back(Column::real("conveying_angle_deg", "deg", "solids conveying angle", theta));
+    p.columns.push_back(Column::real("axial_velocity_m_s", "m/s", "plug axial velocity", v));
+    p.columns.push_back(Column::real("channel_depth_m", "m", "channel depth", depth));
+    p.columns.push_back(Column::real("screw_torque_Nm", "N m", "torque on the screw over [0, l]", torque));
+    p.reals["section_start_m"] = h->section_start;
+    p.reals["section_end_m"] = h->section_end;
+    p.reals["mass_flow_kg_per_s"] = h->solution.mass_flow;
+    p.reals["pressure_in_Pa"] = h->solution.pressure_in;
+    p.reals["pressure_out_Pa"] = h->solution.pressure_out;
+    p.text["about"] = "the plug model from the interface to coupling.solids_conveying_length "
+                      "with the DEM's mass flow (docs/coupling.md §3)";
+    out.push_back(std::move(p));
+  }
+
+  Table it;
+  it.group = "coupling/iterations";
+  std::vector<double> k, P, G, sig, xi, found, Pp, rp, rg;
+  for (const auto& r : history) {
+    k.push_back(r.iteration);
+    P.push_back(r.back_pressure);
+    G.push_back(r.mass_flow);
+    sig.push_back(r.interface_stress);
+    xi.push_back(r.interface_position);
+    found.push_back(r.transition_found ? 1.0 : 0.0);
+    Pp.push_back(r.plug_pressure);
+    rp.push_back(r.pressure_residual);
+    rg.push_back(r.mass_flow_residual);
+  }
+  it.columns.push_back(Column::real("iteration", "1", "DEM run, from 0", k));
+  it.columns.push_back(Column::real("back_pressure_Pa", "Pa", "back pressure applied", P));
+  it.columns.push_back(Column::real("mass_flow_kg_per_s", "kg/s", "DEM mass flow", G));
+  it.columns.push_back(Column::real("interface_stress_Pa", "Pa", "-sigma_xx at the interface", sig));
+  it.columns.push_back(Column::real("interface_position_m", "m", "interface x", xi));
+  it.columns.push_back(Column::real("transition_found", "1", "1: a transition, 0: fallback", found));
+  it.columns.push_back(Column::real("plug_pressure_Pa", "Pa", "plug pressure at the DEM's end", Pp));
+  it.columns.push_back(Column::real("pressure_residual", "1", "relative", rp));
+  it.columns.push_back(Column::real("mass_flow_residual", "1", "relative (inf at 0)", rg));
+  out.push_back(std::move(it));
+  return out;
+}
+
+// The coupling's summary keys and tables; the history and the last DEM run whatever the outcome.
+void report_coupling(const Case& c, const CouplingSetup& k, const std::vector<DemRecord>& runs,
+                     const std::vector<IterationRecord>& history,
+                     const std::optional<HandoffResult>& plug, bool converged,
+                     const std::string& error, Summary& s) {
+  if (runs.empty()) {  // the first DEM run could not be read (e.g. no complete window)
+    for (const char* key : {"transition_location_LD", "transition_uncertainty_LD",
+                            "pressure_at_transition_Pa", "pressure_end_Pa"})
+      s.set(key, kNaN);
+    s.set("coupling_iterations", 0);
+    Summary o;
+    o.set("converged", false);
+    o.set("error", error);
+    s.set("coupling", o);
+    return;
+  }
+  const DemRecord& last = runs.back();
+  const TransitionResult& t = last.outcome.transition;
+  const bool two_way = k.settings.mode == FeedSectionSettings::Mode::two_way;
+  // The observers' mean over the whole averaging window stays beside the value handed over.
+  if (s.contains("mass_flow_kg_per_h") && s.json()["mass_flow_kg_per_h"].is_number())
+    s.set("mass_flow_averaging_window_kg_per_h", s.json()["mass_flow_kg_per_h"].get<double>());
+  s.set("mass_flow_kg_per_h", last.outcome.mass_flow * 3600);
+  s.set("transition_location_LD", t.found ? t.x_over_d : kNaN);
+  s.set("transition_uncertainty_LD", t.found ? t.uncertainty_x_over_d : kNaN);
+  s.set("pressure_at_transition_Pa", plug ? plug->interface.stress : kNaN);
+  s.set("pressure_end_Pa", plug ? plug->pressure_out() : kNaN);
+  s.set("coupling_iterations", static_cast<std::int64_t>(history.size()));
+
+  Summary o;
+  o.set("mode", two_way ? "two_way" : "one_way");
+  o.set("converged", converged);
+  if (!error.empty()) o.set("error", error);
+  o.set("transition", transition_summary(t));
+  Summary iface;
+  // The hand-off's own JSON form (interface_from_json reads it back exactly).
+  const nlohmann::ordered_json ij =
+      plug ? to_json(plug->interface)
+           : to_json(InterfaceState{last.outcome.mass_flow, last.outcome.bulk_density,
+                                    last.outcome.interface_stress, last.interface_x});
+  for (const auto& [key, v] : ij.items()) iface.set(key, v.get<double>());
+  iface.set("source", last.source);
+  iface.set("packing", last.bin.packing);
+  iface.set("coordination", last.bin.coordination);
+  iface.set("bin_x_m", last.bin.x_centre);
+  iface.set("about", "what the DEM hands over (SI; the plug reads exactly these): mass flow "
+                     "through the flow section over the windows, packing x particles.density "
+                     "and -sigma_xx of the window-mean bin nearest the interface");
+  o.set("interface", iface);
+  if (plug) {
+    Summary p;
+    p.set("section_start_m", plug->section_start);
+    p.set("section_end_m", plug->section_end);
+    p.set("pressure_in_Pa", plug->solution.pressure_in);
+    p.set("pressure_out_Pa", plug->solution.pressure_out);
+    p.set("conveying_angle_in_deg", plug->solution.conveying_angle_in * 180 / std::numbers::pi);
+    p.set("screw_torque_Nm", plug->solution.screw_torque);
+    p.set("warnings", static_cast<std::int64_t>(plug->solution.warnings.size()));
+    if (!plug->solution.warnings.empty()) p.set("first_warning", plug->solution.warnings.front());
+    o.set("plug", p);
+  }
+  // DEM against plug theory: the plug model's own open-discharge output for the same extruder,
+  // with the case's [plug_bulk_density] law and, after a hand-off, at the DEM's bulk density.
+  Summary od;
+  double g0 = kNaN;
+  try {
+    const auto in = plug_case_from(c, 0.0).input;
+    const auto o0 = fz::plug::open_discharge(in);
+    od.set("case_bulk_density", open_discharge_summary(o0, in.bulk_density.at(in.pressure_in)));
+    g0 = o0.mass_flow;
+  } catch (const std::exception& e) {
+    od.set("case_bulk_density", std::string("none: ") + e.what());
+  }
+  if (plug && plug->open_discharge) {
+    od.set("dem_bulk_density", open_discharge_summary(*plug->open_discharge,
+                                                      plug->interface.bulk_density));
+    g0 = plug->open_discharge->mass_flow;
+  }
+  od.set("dem_mass_flow_kg_per_h", last.outcome.mass_flow * 3600);
+  od.set("dem_over_plug", std::isfinite(g0) && g0 > 0 ? last.outcome.mass_flow / g0 : kNaN);
+  o.set("plug_open_discharge", od);
+
+  Summary h;
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    const auto& r = history[i];
+    Summary e;
+    e.set("back_pressure_Pa", r.back_pressure);
+    e.set("mass_flow_kg_per_h", r.mass_flow * 3600);
+    e.set("interface_stress_Pa", r.interface_stress);
+    e.set("interface_position_m", r.interface_position);
+    e.set("transition_found", r.transition_found);
+    if (i < runs.size()) {
+      e.set("transition_LD", runs[i].outcome.transition.found
+                                 ? runs[i].outcome.transition.x_over_d
+                                 : kNaN);
+      e.set("windows", runs[i].windows);
+      e.set("revolutions", runs[i].revolutions);
+      e.set("simulated_s", runs[i].simulated_s);
+      e.set("wall_s", runs[i].wall_s);
+    }
+    e.set("plug_pressure_Pa", r.plug_pressure);
+    e.set("pressure_residual", r.pressure_residual);
+    e.set("mass_flow_residual", r.mass_flow_residual);
+    h.set(std::to_string(i), e);
+  }
+  o.set("history", h);
+  Summary cost;
+  double wall = 0, sim = 0;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    wall += runs[i].wall_s;
+    sim += runs[i].simulated_s;
+  }
+  cost.set("further_dem_runs", runs.size() - 1);
+  cost.set("revolutions_each", k.revolutions);
+  cost.set("simulated_s", sim);
+  cost.set("wall_s", wall);
+  o.set("iteration_cost", cost);
+  s.set("coupling", o);
+}
+
+}  // namespace fz::coupling

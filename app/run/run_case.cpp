@@ -1,0 +1,424 @@
+// `feedzone run`: builds the case's DEM scene (all input errors surface here, before anything is
+// written), runs it for the declared duration with progress lines, and writes summary.json into
+// the staging folder, which becomes the output folder only when the run succeeded. A case with
+// [coupling] then does the whole feed section (docs/coupling.md §5): the transition detector on
+// the DEM's transition windows, the hand-off to the plug model, and in two-way mode further DEM
+// runs of the same System at the plug's back pressure until the iteration settles.
+#include "app/run/run_case.hpp"
+
+#include "app/run/dry_run.hpp"
+#include "app/output/case_files.hpp"
+#include "app/output/result_block.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/core.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include "app/run/checkpointing.hpp"
+#include "app/run/coupled_run.hpp"
+#include "app/scene/dem_scene.hpp"
+#include "app/scene/extruder_scene.hpp"
+#include "app/observe/feed_limit.hpp"
+#include "coupling/feed_section.hpp"
+#include "app/observe/measurements.hpp"
+#include "app/output/figures.hpp"
+#include "app/output/checkpoint.hpp"
+#include "app/output/output_dir.hpp"
+#include "app/output/summary.hpp"
+#include "app/run/plug_alone.hpp"
+#include "app/observe/poured_bed_summary.hpp"
+#include "app/run/stop_signals.hpp"
+#include "app/version.hpp"
+#include "plug/errors.hpp"
+
+namespace fz::coupling {
+
+namespace {
+
+// A run that produced a non-finite position or velocity cannot continue; say where and when.
+void check_finite(const dem::System& sys) {
+  const auto& p = sys.particles();
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!p.x[k].allFinite() || !p.v[k].allFinite())
+      throw dem::StabilityError(fmt::format(
+          "particle {} has a non-finite state at t = {:.6g} s (step {}): the time step is too "
+          "large for the contacts reached, lower run.dt or run.dt_fraction",
+          p.id[k], sys.time(), sys.steps()));
+}
+
+// Progress on stderr: simulated time, percent done, particle-steps/s, ETA, pellets in the domain
+// and the latest output rate; on a terminal one line rewritten in place, otherwise plain lines.
+class Progress {
+ public:
+  Progress(const RunSpan& span, const dem::System& sys)
+      : span_(span), tty_(::isatty(::fileno(stderr)) != 0), t0_(std::chrono::steady_clock::now()),
+        steps0_(sys.steps()), psteps0_(sys.stats().particle_steps) {}
+  void line(const dem::System& sys, double ke, const DemScene& scene) {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    started_ = true;
+    const double total = static_cast<double>(span_.end_step - span_.start_step);
+    const double done = static_cast<double>(sys.steps() - span_.start_step);
+    const double rate = wall > 0 ? static_cast<double>(sys.stats().particle_steps - psteps0_) / wall : 0;
+    const double steps_rate = wall > 0 ? static_cast<double>(sys.steps() - steps0_) / wall : 0;
+    const double eta = steps_rate > 0 ? (total - done) / steps_rate : 0;
+    std::string flow;
+    if (scene.measurements) {
+      const double q = scene.measurements->last_mass_flow_kg_per_h();
+      if (std::isfinite(q)) flow = fmt::format("  output {:.3g} kg/h", q);
+    }
+    const std::string text = fmt::format(
+        "t = {:.4f} s  {:5.1f} %  {:.3g} particle-steps/s  ETA {}  pellets {}  KE {:.3e} J{}{}",
+        sys.time(), total > 0 ? 100 * done / total : 100.0, rate, clock(eta),
+        sys.particles().size(), ke, flow,
+        scene.extruder ? "  " + scene.extruder->progress() : std::string());
+    if (tty_)
+      fmt::print(stderr, "\r{}\x1b[K", text);
+    else
+      fmt::print(stderr, "  {}\n", text);
+    std::fflush(stderr);
+  }
+  ~Progress() {
+    if (tty_ && started_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  static std::string clock(double s) {
+    const auto t = static_cast<long>(std::llround(s));
+    return fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60);
+  }
+  RunSpan span_;
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_;
+  bool started_ = false;
+  std::uint64_t steps0_ = 0, psteps0_ = 0;
+};
+
+Summary ledger(const dem::System& sys) {
+  Summary l;
+  l.set("inserted", sys.ledger().inserted);
+  l.set("in_domain", sys.particles().size());
+  l.set("discharged", sys.ledger().discharged);
+  if (sys.settings().period > 0) l.set("period_crossings", sys.ledger().period_crossings);
+  return l;
+}
+
+// A case that declares none of the DEM's sections but some of the plug model's is for
+// `feedzone plug`.
+bool plug_only(const Case& c) {
+  for (const char* s : {"run", "particles", "insert", "contact", "walls", "screw", "barrel",
+                        "hopper", "feed", "coupling", "back_pressure", "prefill"})
+    if (c.declared(s)) return false;
+  for (const char* s : {"plug", "plug_geometry", "plug_operation", "plug_friction",
+                        "plug_bulk_density", "plug_stress_ratios", "plug_solver"})
+    if (c.declared(s)) return true;
+  return false;
+}
+
+}  // namespace
+
+bool check_run_set_up(const Case& c, std::string* plan) {
+  if (plug_only(c)) return false;
+  DemScene scene = build_dem_scene(c);
+  if (c.declared("coupling")) coupling_setup(c);
+  const double t_end = c.real("run.duration");
+  Measurements m(c, scene.system, scene.extruder.get(), scene.system.time(),
+                 scene.system.time() + t_end);
+  if (plan) *plan = describe(plan_run(c, scene), c);
+  return true;
+}
+
+int run_case(const Case& c, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const int threads = omp_get_max_threads();
+  install_stop_handlers();
+
+  DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
+  dem::System& sys = scene.system;
+  const bool coupled = c.declared("coupling");
+  std::optional<CouplingSetup> coupling;
+  if (coupled) coupling = coupling_setup(c);  // InputError here too
+  const double duration = c.real("run.duration");
+  // --from / --resume: the saved state replaces the scene's (InputError here when it does not fit).
+  const RunSpan span = start_run(
+      c, opt, scene, static_cast<std::uint64_t>(std::ceil(duration / scene.time_step.dt - 1e-9)));
+  const std::uint64_t steps = span.end_step;
+  double interval = c.real("run.progress_interval");
+  if (interval == 0) interval = duration / 20;
+  const auto steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / scene.time_step.dt));
+
+  // The observers, over the whole span of the run (a resumed run takes back what they had).
+  const double dt = scene.time_step.dt;
+  const double t_begin = sys.time() - static_cast<double>(sys.steps() - span.start_step) * dt;
+  const double t_end = t_begin + static_cast<double>(span.end_step - span.start_step) * dt;
+  // The back pressure ramps from the run's start (also after --from and --resume).
+  if (scene.extruder) scene.extruder->restart_back_pressure(t_begin);
+  scene.measurements = std::make_shared<Measurements>(c, sys, scene.extruder.get(), t_begin, t_end);
+  if (span.resumed) scene.measurements->restore(span.resumed_meta, opt.resume_file);
+
+  OutputDir out = opt.resume_file.empty() ? OutputDir(opt.out_dir, opt.force)
+                                           : OutputDir(opt.out_dir, opt.force, OutputDir::Resume{});
+  if (!c.flag("output.summary_only"))
+    scene.measurements->set_folder(out.staging(), span.resumed ? sys.steps() : 0);
+  Checkpointer checkpoints(c, opt, scene, span, out.path("checkpoint.h5"), out.dir());
+  if (opt.after_set_up) opt.after_set_up();
+  try {
+    fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
+               "steps, {} thread(s)\n",
+               fz::version, sys.particles().size(), scene.law, scene.time_step.dt,
+               scene.time_step.automatic ? "automatic" : "from the case",
+               scene.time_step.stable_limit, steps, threads);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!span.restored.empty())
+      fmt::print("  from {}: t = {:.6g} s, step {}\n", span.restored.string(), sys.time(),
+                 sys.steps());
+    // The header before the progress lines (stderr, unbuffered) also when stdout is a pipe.
+    std::fflush(stdout);
+    double ke_max = span.ke_max;
+    const std::uint64_t particle_steps_before = sys.stats().particle_steps;
+    // Steps the system to `end` with progress lines every steps_per_line from `from`; periodic
+    // checkpoints only in the case's own run (a two-way iteration's further DEM runs write none:
+    // a stop there resumes from the last one of the first run and repeats the iterations).
+    auto run_to = [&](std::uint64_t from, std::uint64_t end, bool periodic) {
+      RunSpan part = span;
+      part.start_step = from;
+      part.end_step = end;
+      Progress progress(part, sys);
+      while (sys.steps() < end) {
+        // Progress lines every steps_per_line from the run's start, and stops at checkpoints:
+        // the same steps whether the run was resumed or not, so that ke_max is too.
+        const std::uint64_t line = from + ((sys.steps() - from) / steps_per_line + 1) * steps_per_line;
+        const std::uint64_t next =
+            periodic ? checkpoints.next_step(sys.steps()) : std::numeric_limits<std::uint64_t>::max();
+        // At most kStopCheck steps at a time, so that a SIGINT/SIGTERM is seen soon.
+        constexpr std::uint64_t kStopCheck = 256;
+        const std::uint64_t stop = std::min({line, next, end, sys.steps() + kStopCheck});
+        advance(scene, stop - sys.steps());  // extruder: speed, feed, guard
+        check_finite(sys);
+        if (const int sig = stop_requested()) {
+          // A periodic run writes its state here; a two-way iteration's further runs resume
+          // from the first run's last checkpoint (see above).
+          if (periodic) checkpoints.now(sys, ke_max);
+          throw Interrupted(sig, fmt::format("stopped by {}", signal_name(sig)));
+        }
+        if (finished(scene)) break;  // a settled pre-fill ends the run
+        if (stop != line && stop != end && stop != next) continue;
+        if (stop != line && stop != end) {
+          checkpoints.at(sys, ke_max, false);
+          continue;
+        }
+        const double ke = sys.particles().kinetic_energy();
+        ke_max = std::max(ke_max, ke);
+        progress.line(sys, ke, scene);
+        if (periodic) checkpoints.at(sys, ke_max, false);
+      }
+    };
+    run_to(span.start_step, steps, true);
+    const double wall_dem =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // The whole feed section: the detector, the hand-off, and for two-way the iteration.
+    std::vector<DemRecord> dem_runs;
+    std::vector<IterationRecord> history;
+    std::optional<HandoffResult> plug;
+    std::string coupling_error;
+    int coupling_rc = 0;
+    bool converged = false;
+    if (coupling && !finished(scene)) {
+      Measurements& m = *scene.measurements;
+      ExtruderScene& ex = *scene.extruder;
+      RunDem run_dem = [&](double P) {
+        const auto w0 = std::chrono::steady_clock::now();
+        const double ts = sys.time(), turns0 = ex.turned;
+        if (!dem_runs.empty()) {
+          // A further DEM run of the same System at the new back pressure: the zone ramps to P
+          // over back_pressure.ramp_time, and the observers start fresh windows now.
+          if (!ex.back_pressure)
+            throw std::logic_error("two-way coupling without a back-pressure zone");
+          ex.back_pressure->set_pressure(P, sys.time());
+          m.restart_averaging(sys.time());
+          const double rpm = std::abs(ex.speed.at(sys.time() - ex.t_start));
+          if (!(rpm > 0))
+            throw InputError({fmt::format(
+                "{}: the two-way coupling's further DEM runs are {} screw revolutions each and "
+                "need a turning screw (kinematics at t = {:.6g} s: 0 rpm)",
+                c.where("coupling.mode"), coupling->revolutions, sys.time())});
+          // windows x window_revolutions turns and half an observation interval more, so that
+          // rounding of the accumulated angle cannot cost the last observation.
+          const double rad = 2 * std::numbers::pi * coupling->revolutions +
+                             0.5 * c.real("output.observe_every_deg") * std::numbers::pi / 180;
+          const auto n = static_cast<std::uint64_t>(
+              std::ceil(rad / (std::abs(screw_omega(rpm)) * dt)));
+          fmt::print("  coupling iteration {}: back pressure {:.6g} Pa, {:.4g} more revolutions "
+                     "({} steps)\n",
+                     dem_runs.size(), P, coupling->revolutions, n);
+          std::fflush(stdout);
+          run_to(sys.steps(), sys.steps() + n, false);
+        }
+        DemRecord r = dem_outcome(*coupling, m, c);
+        r.back_pressure = P;
+        r.revolutions = (ex.turned - turns0) / (2 * std::numbers::pi);
+        r.simulated_s = sys.time() - ts;
+        r.wall_s = dem_runs.empty()
+                       ? wall_dem
+                       : std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        if (dem_runs.empty()) {
+          r.revolutions = ex.turned / (2 * std::numbers::pi);
+          r.simulated_s = sys.time() - t_begin;
+        }
+        fmt::print("  DEM run {} at {:.6g} Pa: {}; G = {:.5g} kg/h over {} window(s)\n",
+                   dem_runs.size(), P, r.outcome.transition.describe(), r.outcome.mass_flow * 3600,
+                   r.windows);
+        dem_runs.push_back(r);
+        return r.outcome;
+      };
+      PlugSide side = plug_side_from_case(c, coupling->dem_end);
+      auto hand_off = side.hand_off;
+      side.hand_off = [&plug, hand_off](const InterfaceState& i) {
+        plug = hand_off(i);  // kept for the report also when the iteration fails later
+        return *plug;
+      };
+      try {
+        const FeedSectionResult r = run_feed_section(run_dem, side, coupling->settings);
+        history = r.history;
+        converged = r.converged;
+        if (!r.plug) plug.reset();
+      } catch (const IterationLimitError& e) {
+        history = e.history();
+        coupling_error = e.what();
+        coupling_rc = 1;
+      } catch (const InputError& e) {
+        // Found only after the DEM run (e.g. too short for a transition window): the run
+        // failed (exit 1, results in DIR.partial), not an input refused before it (exit 2).
+        coupling_error = e.what();
+        coupling_rc = 1;
+      } catch (const fz::plug::InputError& e) {
+        coupling_error = std::string("plug model: ") + e.what();
+        coupling_rc = 1;
+      } catch (const std::runtime_error& e) {  // e.g. two-way without a plug to hand over to
+        coupling_error = e.what();
+        coupling_rc = 1;
+      }
+      if (history.size() < dem_runs.size()) {
+        // The failing run's own record (the driver did not get to append it).
+        const DemRecord& d = dem_runs.back();
+        IterationRecord rec;
+        rec.iteration = static_cast<int>(history.size());
+        rec.back_pressure = d.back_pressure;
+        rec.mass_flow = d.outcome.mass_flow;
+        rec.interface_stress = d.outcome.interface_stress;
+        rec.interface_position = d.interface_x;
+        rec.transition_found = d.outcome.transition.found;
+        rec.plug_pressure = rec.pressure_residual = rec.mass_flow_residual = kNaN;
+        history.push_back(rec);
+        plug.reset();
+      }
+      if (!coupling_error.empty()) fmt::print(stderr, "feedzone: coupling: {}\n", coupling_error);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& led = sys.ledger();
+    if (led.inserted != sys.particles().size() + led.discharged)
+      throw std::logic_error("particle ledger does not balance");
+
+    Summary s;
+    s.set("feedzone_version", fz::version);
+    Summary cs;
+    cs.set("path", opt.case_path.empty() ? c.file().string() : opt.case_path);
+    cs.set("hash", c.hash());
+    s.set("case", cs);
+    s.set("threads", threads);
+    s.set("steps", sys.steps());
+    s.set("simulated_seconds", sys.time());
+    s.set("wall_seconds", wall);
+    s.set("particle_steps_per_second",
+          wall > 0 ? static_cast<double>(sys.stats().particle_steps - particle_steps_before) / wall
+                   : 0.0);
+    s.set("ledger", ledger(sys));
+    s.set("law", scene.law);
+    s.set("dt_s", scene.time_step.dt);
+    s.set("dt_stable_limit_s", scene.time_step.stable_limit);
+    s.set("neighbour_rebuilds", sys.stats().rebuilds + span.rebuilds_offset);
+    // A resume that took no step (a finished run's outputs written again): the checkpoint's.
+    const bool no_step = span.resumed && sys.steps() == span.restored_steps;
+    if (no_step && span.contacts_saved >= 0) {
+      s.set("contacts_final", static_cast<std::uint64_t>(span.contacts_saved));
+      s.set("wall_contacts_final", static_cast<std::uint64_t>(span.wall_contacts_saved));
+    } else {
+      s.set("contacts_final", sys.stats().contacts);
+      s.set("wall_contacts_final", sys.stats().wall_contacts);
+    }
+    s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
+    s.set("kinetic_energy_max_J", ke_max);
+    checkpoints.at(sys, ke_max, true);  // every finished run ends with DIR/checkpoint.h5
+    s.set("state_hash", state_hash(sys.particles()));
+    s.set("checkpoint", "checkpoint.h5");
+    if (!span.started_from.empty()) s.set("started_from", span.started_from);
+    s.set("checkpoint_write_seconds", checkpoints.seconds_writing());
+    if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
+    if (!scene.extruder) report_poured_bed(sys, s);  // a pour: bulk density, surface slope
+    const bool files = !c.flag("output.summary_only");
+    if (!dem_runs.empty() && files)
+      for (auto& tb : coupling_tables(dem_runs.back().outcome.transition, plug, history))
+        scene.measurements->add_table(std::move(tb));
+    if (files) scene.measurements->finish(sys, scene.extruder.get(), s, out.staging());
+    if (files && scene.extruder)  // intake-, screw- or feed-limited (docs/summary.md)
+      report_feed_limit(c, sys, *scene.extruder, scene.measurements->along(), s);
+    if (coupling) report_coupling(c, *coupling, dem_runs, history, plug, converged, coupling_error, s);
+    if (!dem_runs.empty()) {
+      const auto& t = dem_runs.back().outcome.transition;
+      fmt::print("feedzone: feed section: {}; G = {:.5g} kg/h; ", t.describe(),
+                 dem_runs.back().outcome.mass_flow * 3600);
+      if (plug)
+        fmt::print("plug from x = {:.4g} m at {:.4g} Pa to x = {:.4g} m: {:.4g} Pa; {} DEM run(s)\n",
+                   plug->section_start, plug->interface.stress, plug->section_end,
+                   plug->pressure_out(), history.size());
+      else
+        fmt::print("no plug section; {} DEM run(s)\n", history.size());
+    }
+    if (opt.before_final_write) opt.before_final_write();
+    write_case_files(c, out.staging());
+    s.write(out.path("summary.json"));
+    // A run that failed (escapes, a pre-fill that did not settle, the coupling) keeps what was
+    // there and leaves its own results in the staging folder.
+    const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // says why on stderr
+    if (rc != 0 || coupling_rc != 0) {
+      fmt::print("{}", result_block(s.json(), out.staging()));
+      fmt::print(stderr, "feedzone: {}\n", out.keep_partial());
+      return coupling_rc != 0 ? coupling_rc : rc;
+    }
+    out.commit();
+    fmt::print("feedzone: results in {}\n", out.dir().string());
+    // The figures, from the committed results (a missing matplotlib is a warning, not a failure).
+    if (!c.flag("output.summary_only") && c.flag("output.plots")) {
+      try {
+        const auto figures = make_plots(out.dir());
+        fmt::print("feedzone: {} figure(s) in {}\n", figures.size(), (out.dir() / "figures").string());
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
+      }
+    }
+    fmt::print("{}", result_block(s.json(), out.dir()));
+    return 0;
+  } catch (const Interrupted& e) {
+    const std::string where = checkpoints.explain(e.what(), sys);
+    fmt::print(stderr, "\nfeedzone: {}\n", where);
+    return 128 + e.signal;
+  } catch (const std::exception& e) {
+    // Input errors keep their kind (exit 2); a run that stopped says where its last good
+    // checkpoint is, or that it wrote none.
+    if (dynamic_cast<const InputError*>(&e)) out.fail(e);
+    // A stability guard stops a resumed run at the same step again: say how to go on instead.
+    const bool repeats = dynamic_cast<const dem::StabilityError*>(&e) != nullptr;
+    out.fail(std::runtime_error(checkpoints.explain(e.what(), sys, repeats)));
+  }
+  return 0;
+}
+
+}  // namespace fz::coupling

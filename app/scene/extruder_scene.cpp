@@ -1,0 +1,415 @@
+// Case -> extruder walls, feed, speed, guard; and the per-step driver of the extruder scene.
+#include "app/scene/extruder_scene.hpp"
+#include "app/output/vtk_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "app/scene/dem_scene.hpp"
+#include "coupling/feed_section.hpp"
+#include "app/observe/measurements.hpp"
+#include "app/version.hpp"
+#if __has_include("app/output/checkpoint.hpp")
+#include "app/output/checkpoint.hpp"
+#define FZ_EXTRUDER_HAS_CHECKPOINT 1
+#endif
+#include "app/scene/channel_fill_scene.hpp"
+
+namespace fz::coupling {
+
+double ScrewSpeed::at(double t) const {
+  if (time.empty()) return 0;
+  if (t <= time.front()) return rpm.front();
+  if (t >= time.back()) return rpm.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(time.begin(), time.end(), t) -
+                                           time.begin());
+  const std::size_t lo = hi - 1;
+  const double f = (t - time[lo]) / (time[hi] - time[lo]);
+  return rpm[lo] + f * (rpm[hi] - rpm[lo]);
+}
+
+double screw_omega(double rpm) { return -2 * std::numbers::pi * rpm / 60; }
+
+void refuse_extruder_parts_without_screw(const Case& c) {
+  for (const char* s : {"barrel", "hopper", "feed", "discharge", "periodic", "fill", "kinematics",
+                        "prefill"})
+    if (c.declared(s))
+      throw InputError({fmt::format(
+          "{}: [{}] is part of the extruder scene and needs a [screw] section", c.where(s), s)});
+}
+
+namespace {
+dem::Wall wall(std::string name, dem::WallShape shape, double mu) {
+  dem::Wall w;
+  w.name = std::move(name);
+  w.shape = std::move(shape);
+  w.mu = mu;
+  return w;
+}
+}  // namespace
+
+void build_extruder(const Case& c, DemScene& scene) {
+  dem::System& sys = scene.system;
+  auto ex = std::make_shared<ExtruderScene>();
+  const double Rb = 0.5 * c.real("barrel.diameter");
+  const double Rr = Rb - c.real("screw.channel_depth");
+  const double L = c.real("screw.lead");
+  ex->barrel_radius = Rb;
+  ex->root_radius = Rr;
+  ex->lead = L;
+  ex->periodic = c.declared("periodic");
+  const bool hopper = c.declared("hopper");
+  // Axial range of the screw; a periodic section's flights and root reach one lead beyond each
+  // end of the period, so that no end cap lies inside it.
+  const double len = ex->periodic ? c.real("periodic.length") : c.real("screw.length");
+  const double x0 = ex->periodic ? -L : 0.0, x1 = ex->periodic ? len + L : len;
+
+  dem::BarrelParams bp;
+  bp.radius = Rb;
+  if (hopper) {
+    bp.has_opening = true;
+    bp.opening_x = c.real("hopper.position");
+    bp.opening_length = c.real("hopper.length");
+    bp.opening_width = c.real("hopper.width");
+  }
+  const dem::Wall barrel = wall("barrel", dem::Barrel(bp), c.real("barrel.friction"));
+  ex->guarded_walls.push_back(sys.add_wall(barrel));
+
+  const double mu_screw = c.real("screw.friction");
+  const dem::Wall root = wall("root", dem::ScrewRoot::constant(Rr, x0, x1), mu_screw);
+  const std::size_t iroot = sys.add_wall(root);
+  dem::HelicalFlightParams fp;
+  fp.root_radius = Rr;
+  fp.barrel_radius = Rb;
+  fp.tip_clearance = c.real("screw.tip_clearance");
+  fp.lead = L;
+  fp.thickness = c.real("screw.flight_thickness");
+  fp.thickness_kind = c.text("screw.flight_thickness_kind") == "normal"
+                          ? dem::FlightThickness::Normal
+                          : dem::FlightThickness::Axial;
+  fp.starts = static_cast<int>(c.integer("screw.flights"));
+  fp.start_angle = c.real("screw.start_angle");
+  if (ex->periodic) fp.start_angle -= 2 * std::numbers::pi;  // same helix, started one lead back
+  fp.x0 = x0;
+  fp.x1 = x1;
+  fp.distance = c.text("screw.flight_distance") == "exact" ? dem::FlightDistance::Exact
+                                                           : dem::FlightDistance::SeedApproximate;
+  const dem::Wall flights = wall("flights", dem::HelicalFlight(fp), mu_screw);
+  const std::size_t iflights = sys.add_wall(flights);
+  ex->screw_walls = {iroot, iflights};
+  ex->guarded_walls.push_back(iroot);
+  ex->guarded_walls.push_back(iflights);
+
+  if (hopper) {
+    dem::HopperThroatParams hp;
+    hp.barrel_radius = Rb;
+    hp.x = c.real("hopper.position");
+    hp.length = c.real("hopper.length");
+    hp.width = c.real("hopper.width");
+    hp.z_top = Rb + c.real("hopper.height");
+    const dem::Wall throat = wall("hopper", dem::HopperThroat(hp), c.real("hopper.friction"));
+    ex->guarded_walls.push_back(sys.add_wall(throat));
+  }
+  if (!ex->periodic) {
+    sys.add_wall(wall("drive_end_plate", dem::Plane{dem::Vec3::Zero(), dem::Vec3::UnitX()},
+                      c.real("barrel.friction")));
+    ex->open_discharge = c.text("discharge.type") == "open";
+    const dem::Plane end{dem::Vec3(len, 0, 0), -dem::Vec3::UnitX()};
+    if (ex->open_discharge)
+      sys.add_sink(end);
+    else
+      sys.add_wall(wall("end_plate", end, c.real("discharge.plate_friction")));
+  }
+
+  // Screw speed.
+  if (c.has("kinematics.rpm")) {
+    ex->speed.time = {0.0};
+    ex->speed.rpm = {c.real("kinematics.rpm")};
+  } else {
+    ex->speed.time = c.reals("kinematics.rpm_time");
+    ex->speed.rpm = c.reals("kinematics.rpm_value");
+  }
+  ex->t_start = sys.time();
+  ex->rpm_now = ex->speed.at(0);
+  for (auto k : ex->screw_walls) sys.walls_mut()[k].motion.omega = screw_omega(ex->rpm_now);
+
+  // Pellets: fed through the hopper, or placed in the channel now.
+  const double d = c.real("particles.diameter"), spread = c.real("particles.diameter_spread");
+  const double rho = c.real("particles.density");
+  const auto seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  if (hopper) {
+    dem::HopperFeedParams f;
+    const std::string mode = c.text("feed.mode");
+    f.mode = mode == "per_quarter_turn" ? dem::FeedMode::PerQuarterTurn
+             : mode == "mass_rate"      ? dem::FeedMode::MassRate
+                                        : dem::FeedMode::Level;
+    if (f.mode == dem::FeedMode::PerQuarterTurn) f.per_quarter_turn = c.real("feed.per_quarter_turn");
+    if (f.mode == dem::FeedMode::MassRate) f.mass_rate = c.real("feed.mass_rate") / 3600;
+    const double xh = c.real("hopper.position"), hl = 0.5 * c.real("hopper.length");
+    const double hw = 0.5 * c.real("hopper.width");
+    const double top = Rb + (f.mode == dem::FeedMode::Level ? c.real("feed.level")
+                                                             : c.real("hopper.height"));
+    const double layer = c.real("feed.layer_height") * d * (1 + spread);
+    f.box = dem::BoxRegion{dem::Vec3(xh - hl, -hw, top - layer), dem::Vec3(xh + hl, hw, top)};
+    f.total = static_cast<std::uint64_t>(c.integer("particles.count"));
+    f.diameter = d;
+    f.spread = spread;
+    f.density = rho;
+    f.velocity = c.vec3("feed.velocity");
+    f.max_attempts = static_cast<std::uint64_t>(c.integer("feed.max_attempts"));
+    ex->feed.emplace(f, seed);
+    ex->feed_interval = static_cast<std::uint64_t>(c.integer("feed.interval_steps"));
+    ex->mean_pellet_mass = ex->feed->mean_mass();
+  } else if (!c.declared("initial")) {  // an [initial] file: build_dem_scene adds it
+    dem::ChannelRegion ch;
+    ch.x0 = 0;
+    ch.x1 = len;
+    ch.inner_radius = Rr;
+    ch.outer_radius = Rb;
+    ch.periodic = ex->periodic;
+    ex->initial_fill = fill_screw_channel(c, sys, *ex, ch);
+    ex->has_initial_fill = true;
+    ex->mean_pellet_mass = rho * std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
+  }
+
+  // The back pressure at the open discharge: only a case that declares it pays for it (one force
+  // field, a pass over the pellets per step).
+  if (c.declared("back_pressure")) {
+    try {
+      ex->back_pressure =
+          std::make_shared<dem::BackPressureZone>(back_pressure_params(c), sys.time());
+    } catch (const std::invalid_argument& e) {
+      throw InputError({fmt::format("{}: [back_pressure]: {}", c.where("back_pressure"), e.what())});
+    }
+    sys.add_force_field(dem::as_force_field(ex->back_pressure));
+  }
+
+  ex->guard = dem::EscapeGuard(ex->guarded_walls, c.real("screw.escape_tolerance"));
+  ex->guard_interval = static_cast<std::uint64_t>(c.integer("screw.guard_interval"));
+
+  ex->prefill = c.declared("prefill");
+  if (ex->prefill) {
+    ex->settle_energy =
+        c.real("prefill.settle_kinetic_energy") * ex->mean_pellet_mass * c.vec3("run.gravity").norm() * d;
+    ex->min_settle_time = c.real("prefill.min_settle_time");
+    ex->settle_interval = static_cast<std::uint64_t>(c.integer("prefill.check_interval"));
+    ex->checkpoint_name = c.text("prefill.checkpoint");
+  }
+  scene.extruder = std::move(ex);
+}
+
+void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) {
+  const double dt = sys.settings().dt;
+  for (std::uint64_t k = 0; k < n && !finished(); ++k) {
+    // A batch goes in before a step, never after one: the state after every step is complete
+    // (lists built), as a checkpoint needs.
+    if (feed && !stopped && steps_run > 0 && steps_run % feed_interval == 0) {
+      feed->feed(sys, turned, sys.time() - t_start);
+      if (prefill && feed->done()) {
+        stopped = true;  // the seed's pre-fill: the screw stops once every pellet is in
+        stop_time = sys.time();
+      }
+    }
+    // The speed at mid-step integrates the angle of a linear ramp exactly.
+    rpm_now = stopped ? 0.0 : speed.at(sys.time() + 0.5 * dt - t_start);
+    const double omega = screw_omega(rpm_now);
+    for (auto w : screw_walls) sys.walls_mut()[w].motion.omega = omega;
+    const double turn = std::abs(omega) * dt;  // exactly what `turned` gains below
+    if (m) m->before_step(sys, turn);
+    sys.step();
+    ++steps_run;
+    double tq = 0;
+    for (auto w : screw_walls) tq += sys.walls()[w].reaction_torque.x();
+    torque_now = tq;
+    torque_sum += tq * dt;
+    power_sum += -tq * omega * dt;  // what the drive supplies: the pellets' torque opposes it
+    if (omega != 0) rotating_time += dt;
+    turned += turn;
+    if (m) m->after_step(sys, this, turn);
+
+    if (steps_run % guard_interval == 0) guard.check(sys);
+    if (prefill && stopped && steps_run % settle_interval == 0 &&
+        sys.time() - stop_time >= min_settle_time) {
+      const auto np = sys.particles().size();
+      if (np > 0 && sys.particles().kinetic_energy() / static_cast<double>(np) < settle_energy) {
+        settled = true;
+        settled_time = sys.time();
+        guard.check(sys);
+      }
+    }
+  }
+}
+
+void ExtruderScene::restart_back_pressure(double t) {
+  if (back_pressure) *back_pressure = dem::BackPressureZone(back_pressure->params(), t);
+}
+
+std::string ExtruderScene::progress() const {
+  std::string s = fmt::format("rpm {:6.1f}  turns {:6.2f}", rpm_now, turned / (2 * std::numbers::pi));
+  if (feed) s += fmt::format("  fed {:>6}", feed->inserted());
+  if (back_pressure)
+    s += fmt::format("  P {:.4g} Pa on {}", back_pressure->last().pressure,
+                     back_pressure->last().pellets);
+  if (guard.count()) s += fmt::format("  ESCAPED {}", guard.count());
+  if (prefill && stopped) s += settled ? "  settled" : "  settling";
+  return s;
+}
+
+void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
+  const double elapsed = sys.time() - t_start;
+  s.set("escaped_through_walls", static_cast<std::uint64_t>(guard.count()));
+  s.set("escape_checks", guard.checks() + escape_checks_before);
+  if (!guard.first_escapes().empty()) {
+    const auto& e = guard.first_escapes().front();
+    Summary f;
+    f.set("wall", e.wall);
+    f.set("particle_id", e.id);
+    f.set("time_s", e.time);
+    f.set("step", e.step);
+    f.set("x_m", e.x.x());
+    f.set("y_m", e.x.y());
+    f.set("z_m", e.x.z());
+    f.set("depth_m", e.depth);
+    s.set("first_escape", f);
+  }
+  if (has_initial_fill) s.set("initial_fill", initial_fill);
+  s.set("screw_speed_rpm", rpm_now);
+  s.set("screw_turns", turned / (2 * std::numbers::pi));
+  Summary tq;
+  tq.set("final_Nm", torque_now);
+  tq.set("mean_Nm", elapsed > 0 ? torque_sum / elapsed : 0.0);
+  tq.set("drive_power_mean_W", elapsed > 0 ? power_sum / elapsed : 0.0);
+  tq.set("about", "x component of the pellets' moment on the root and flights (the drive "
+                  "supplies the opposite)");
+  s.set("screw_torque", tq);
+  // Throughput: pellets discharged (open end) or net period crossings in this run, times the
+  // mean mass (a run --from a checkpoint counts only its own).
+  double out = 0;
+  if (open_discharge)
+    out = static_cast<double>(sys.ledger().discharged) - static_cast<double>(discharged_at_start);
+  if (periodic)
+    out = static_cast<double>(sys.ledger().period_crossings) - static_cast<double>(crossings_at_start);
+  if (open_discharge || periodic)
+    s.set("throughput_kg_per_h", elapsed > 0 ? out * mean_pellet_mass / elapsed * 3600 : 0.0);
+  if (back_pressure) {
+    const auto& bp = back_pressure->params();
+    const auto& last = back_pressure->last();
+    Summary b;
+    b.set("target_pressure_Pa", bp.pressure);
+    b.set("applied_pressure_Pa", last.pressure);
+    b.set("pellets_in_zone", last.pellets);
+    b.set("applied_force_N", last.applied_force);
+    b.set("coverage", last.coverage);
+    b.set("at_time_s", last.time);
+    b.set("zone_start_m", bp.x_end - bp.zone_length);
+    b.set("zone_end_m", bp.x_end);
+    b.set("area_m2", bp.area);
+    b.set("ramp_time_s", bp.ramp_time);
+    b.set("about", "the zone's last step: P(t) applied, pellets whose centres lie in the zone, "
+                   "the sum of the axial forces on them (-P A coverage; coverage = min(1, sum pi r^2 / "
+                   "(phi_hex A)) of the pellets in the zone)");
+    s.set("back_pressure", b);
+  }
+  if (feed) {
+    Summary f;
+    f.set("inserted", feed->inserted());
+    f.set("backlog", feed->backlog());
+    f.set("done", feed->done());
+    s.set("feed", f);
+  }
+  if (prefill) {
+    Summary p;
+    p.set("settled", settled);
+    p.set("screw_stopped_at_s", stopped ? stop_time : -1.0);
+    p.set("settled_at_s", settled ? settled_time : -1.0);
+    const auto np = sys.particles().size();
+    p.set("kinetic_energy_per_pellet_J",
+          np ? sys.particles().kinetic_energy() / static_cast<double>(np) : 0.0);
+    p.set("threshold_J", settle_energy);
+    p.set("checkpoint", checkpoint_name);
+    s.set("prefill", p);
+  }
+}
+
+std::string ExtruderScene::escape_report() const {
+  if (guard.count() == 0) return {};
+  std::string out = fmt::format("{} pellet(s) escaped through the walls; the first:", guard.count());
+  for (const auto& e : guard.first_escapes())
+    out += fmt::format("\n  pellet {} inside '{}' by {:.3g} m at t = {:.6g} s (step {}), "
+                       "x = [{:.6g}, {:.6g}, {:.6g}] m",
+                       e.id, e.wall, e.depth, e.time, e.step, e.x.x(), e.x.y(), e.x.z());
+  return out;
+}
+
+namespace {
+
+#ifdef FZ_EXTRUDER_HAS_CHECKPOINT
+// The pre-fill checkpoint through the checkpoint module, if its write_checkpoint takes (file,
+// SystemState, CheckpointMeta); false (nothing written) otherwise.
+template <class Meta>
+bool try_write_checkpoint(const std::filesystem::path& file, const dem::SystemState& state,
+                          const Meta& meta) {
+  if constexpr (requires { write_checkpoint(file, state, meta); }) {
+    write_checkpoint(file, state, meta);
+    return true;
+  } else {
+    return false;
+  }
+}
+#endif
+
+}  // namespace
+
+void ExtruderScene::finish(const Case& c, const dem::System& sys, const std::string& law,
+                           Summary& s, const std::filesystem::path& folder) const {
+  summarise(sys, s);
+  // The screw at its final angle and the pellets, for ParaView (open both files together).
+  write_vtk_scene(folder, sys);
+  s.set("paraview", "walls.vtk pellets.vtk");
+  if (!prefill || !settled) return;
+  bool written = false;
+#ifdef FZ_EXTRUDER_HAS_CHECKPOINT
+  CheckpointMeta meta;
+  meta.feedzone_version = fz::version;
+  meta.case_path = c.file().string();
+  meta.case_hash = c.hash();
+  meta.case_text = c.resolved_toml();
+  meta.law = law;
+  if (feed) {
+    meta.rng_state = feed->rng().state();
+    meta.rng_in_use = true;
+    meta.integers["feed_inserted"] = static_cast<std::int64_t>(feed->inserted());
+  }
+  meta.reals["screw_turned_rad"] = turned;
+  meta.reals["screw_stopped_at_s"] = stop_time;
+  meta.strings["written_by"] = "prefill";
+  written = try_write_checkpoint(folder / checkpoint_name, sys.save_state(), meta);
+#else
+  (void)c;
+  (void)law;
+  (void)folder;
+#endif
+  s.set("prefill_checkpoint", written ? checkpoint_name
+                                      : std::string("skipped: no checkpoint writer in this build"));
+}
+
+int ExtruderScene::exit_code() const {
+  int rc = 0;
+  if (guard.count() > 0) {
+    fmt::print(stderr, "feedzone: {}\n", escape_report());
+    rc = 1;
+  }
+  if (prefill && !settled) {
+    fmt::print(stderr,
+               "feedzone: the pre-fill did not settle within run.duration ({}); raise "
+               "run.duration or prefill.settle_kinetic_energy\n",
+               stopped ? "the screw had stopped" : "the feed had not finished");
+    rc = 1;
+  }
+  return rc;
+}
+
+}  // namespace fz::coupling
