@@ -3,5 +3,4 @@
 # feed-section driver. It takes typed inputs and knows nothing of the application (app/).
 file(GLOB_RECURSE FZ_COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(fz_coupling STATIC ${FZ_COUPLING_SOURCES})
-target_link_libraries(fz_coupling PUBLIC fz_dem fz_plug fmt::fmt nlohmann_json::nlohmann_json
-                                  PRIVATE fz_app)
+target_link_libraries(fz_coupling PUBLIC fz_dem fz_plug fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 // The feed-section driver (feed_section.hpp): one-way and two-way DEM <-> plug runs with
-// under-relaxed back pressure, the plug side built from a case, and the [coupling] settings.
+// under-relaxed back pressure, and the plug model's pressure at the DEM's downstream boundary.
 #include "coupling/feed_section.hpp"
 
 #include <fmt/format.h>
@@ -8,8 +8,6 @@
 #include <cmath>
 #include <limits>
 
-#include "app/config/case.hpp"
-#include "app/run/plug_alone.hpp"
 #include "plug/errors.hpp"
 
 namespace fz::coupling {
@@ -120,15 +118,6 @@ FeedSectionResult run_feed_section(const RunDem& run_dem, const PlugSide& plug,
 
 namespace {
 
-double section_end_of(const Case& c) {
-  return c.has("coupling.solids_conveying_length") ? c.real("coupling.solids_conveying_length")
-                                                   : c.real("plug_geometry.length");
-}
-
-bool dem_bulk_density(const Case& c) {
-  return !c.has("coupling.bulk_density") || c.text("coupling.bulk_density") == "dem";
-}
-
 // Pressure on the plug profile at axial distance l from its inlet (linear in ln P between
 // points; held at the ends).
 double profile_pressure_at(const fz::plug::PlugSolution& s, double l) {
@@ -146,18 +135,15 @@ double profile_pressure_at(const fz::plug::PlugSolution& s, double l) {
 
 }  // namespace
 
-PlugSide plug_side_from_case(const Case& c, double dem_boundary_x) {
-  PlugSide side;
-  const Case* cp = &c;  // the case outlives the side (documented by the caller's use)
-  side.hand_off = [cp](const InterfaceState& s) { return solve_handoff(*cp, s); };
-  const double end = section_end_of(c);
-  if (c.has("plug.pressure_out")) {
-    const double P_target = c.real("plug.pressure_out");
+BoundaryPressure boundary_pressure(const PlugSection& section, double dem_boundary_x) {
+  const double end = section.section_end;
+  if (section.pressure_out) {
+    const double P_target = *section.pressure_out;
     // Base input for the section [dem_boundary_x, end] (tables shifted to start there).
-    const fz::plug::PlugInput base = plug_case_from(c, dem_boundary_x).input;
-    const bool rho = dem_bulk_density(c);
-    side.boundary_pressure = [base, rho, end, P_target, dem_boundary_x](
-                                 const InterfaceState& s, const HandoffResult&) {
+    const fz::plug::PlugInput base = section.base_input(dem_boundary_x);
+    const bool rho = section.use_dem_bulk_density;
+    return [base, rho, end, P_target, dem_boundary_x](const InterfaceState& s,
+                                                      const HandoffResult&) {
       if (!(end > dem_boundary_x)) return P_target;
       InterfaceState b = s;
       b.position = dem_boundary_x;
@@ -184,60 +170,10 @@ PlugSide plug_side_from_case(const Case& c, double dem_boundary_x) {
             dem_boundary_x, P_target, s.mass_flow));
       return std::exp(q1);
     };
-  } else {
-    side.boundary_pressure = [dem_boundary_x](const InterfaceState& s, const HandoffResult& h) {
-      return profile_pressure_at(h.solution, dem_boundary_x - s.position);
-    };
   }
-  return side;
-}
-
-FeedSectionSettings feed_section_settings(const Case& c) {
-  FeedSectionSettings s;
-  if (!c.declared("coupling")) return s;
-  s.mode = c.text("coupling.mode") == "two_way" ? FeedSectionSettings::Mode::two_way
-                                                : FeedSectionSettings::Mode::one_way;
-  s.relaxation = c.real("coupling.relaxation");
-  s.pressure_tolerance = c.real("coupling.pressure_tolerance");
-  s.mass_flow_tolerance = c.real("coupling.mass_flow_tolerance");
-  s.max_iterations = static_cast<int>(c.integer("coupling.max_iterations"));
-  if (c.declared("back_pressure")) s.initial_back_pressure = c.real("back_pressure.pressure");
-  return s;
-}
-
-TransitionCriteria transition_criteria(const Case& c) {
-  TransitionCriteria t;
-  if (!c.declared("coupling")) return t;
-  t.min_packing = c.real("coupling.min_packing");
-  t.min_coordination = c.real("coupling.min_coordination");
-  if (c.has("coupling.min_pressure")) t.min_pressure = c.real("coupling.min_pressure");
-  if (c.has("coupling.max_fluctuation")) t.max_fluctuation = c.real("coupling.max_fluctuation");
-  if (c.has("coupling.sustain_length")) t.sustain_length = c.real("coupling.sustain_length");
-  t.windows_required = static_cast<std::size_t>(c.integer("coupling.windows_required"));
-  t.onset = c.text("coupling.onset") == "first" ? TransitionCriteria::Onset::first
-                                                : TransitionCriteria::Onset::persistent;
-  return t;
-}
-
-fz::dem::BackPressureParams back_pressure_params(const Case& c) {
-  fz::dem::BackPressureParams p;
-  const double Rb = 0.5 * c.real("barrel.diameter"), H = c.real("screw.channel_depth");
-  const double L = c.real("screw.lead"), e = c.real("screw.flight_thickness");
-  const double Rr = Rb - H;
-  double a = e;  // axial flight thickness, as dem/walls/helical_flight.hpp converts a normal one
-  if (c.text("screw.flight_thickness_kind") == "normal") {
-    const double rref = 0.5 * (Rr + Rb), b = L / (2 * M_PI);
-    a = e * std::sqrt(rref * rref + b * b) / rref;
-  }
-  p.area = fz::dem::screw_channel_area(Rb, Rr, a, static_cast<int>(c.integer("screw.flights")), L);
-  p.x_end = c.real("screw.length");
-  p.pressure = c.real("back_pressure.pressure");
-  p.zone_length = c.has("back_pressure.zone_length") ? c.real("back_pressure.zone_length")
-                                                     : 4 * c.real("particles.diameter");
-  p.ramp_time = c.real("back_pressure.ramp_time");
-  p.share = c.text("back_pressure.share") == "equal" ? fz::dem::BackPressureParams::Share::equal
-                                                     : fz::dem::BackPressureParams::Share::projected_area;
-  return p;
+  return [dem_boundary_x](const InterfaceState& s, const HandoffResult& h) {
+    return profile_pressure_at(h.solution, dem_boundary_x - s.position);
+  };
 }
 
 }  // namespace fz::coupling

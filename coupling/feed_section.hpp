@@ -1,8 +1,8 @@
 // The whole feed section, DEM and plug together: one-way (one DEM run, then the plug hand-off) or
 // two-way (the plug model's pressure at the DEM's downstream boundary becomes the DEM's back
 // pressure, under-relaxed, until the boundary pressure and the mass flow settle). The DEM is a
-// callable, so the driver is tested with cheap synthetic ones; plug_side_from_case builds the
-// real plug side from a case. SI units throughout.
+// callable, so the driver is tested with cheap synthetic ones; the application builds the real
+// plug side from a case (app/config/coupling_inputs.hpp). SI units throughout.
 #pragma once
 #include <functional>
 #include <optional>
@@ -15,8 +15,6 @@
 #include "dem/boundaries/back_pressure.hpp"
 
 namespace fz::coupling {
-
-class Case;
 
 // What one DEM run at a given back pressure hands back.
 struct DemOutcome {
@@ -92,22 +90,22 @@ class IterationLimitError : public std::runtime_error {
 FeedSectionResult run_feed_section(const RunDem& run_dem, const PlugSide& plug,
                                    const FeedSectionSettings& settings);
 
-// The plug side from a case: hand_off = solve_handoff(case, interface); boundary pressure at the
-// DEM's downstream boundary x = dem_boundary_x [m] (screw.length): with an end pressure in the
-// case (plug.pressure_out at the end of the solids-conveying length), the pressure at x that,
-// carried downstream with the DEM's G, gives that end pressure (secant on ln P over plug solves);
-// without one, the hand-off's own profile read at x (forward from the transition).
-PlugSide plug_side_from_case(const Case& c, double dem_boundary_x);
+// The plug section downstream of the DEM, as the boundary pressure needs it.
+struct PlugSection {
+  // The plug input with its position tables shifted so that the plug's l = 0 lies at the given
+  // position of the DEM frame [m].
+  std::function<fz::plug::PlugInput(double position_origin)> base_input;
+  double section_end = 0;             // the end of the solids-conveying length [m]
+  bool use_dem_bulk_density = true;   // the DEM's rho_b at the interface, else the input's law
+  std::optional<double> pressure_out; // the end pressure the plug must meet there [Pa]
+};
 
-// The [coupling] section's settings (mode, relaxation, tolerances, max iterations).
-FeedSectionSettings feed_section_settings(const Case& c);
-// The [coupling] section's criteria (thresholds, sustain length, windows required).
-TransitionCriteria transition_criteria(const Case& c);
-// The [back_pressure] zone for the extruder scene: x_end = screw.length, A from [barrel] and
-// [screw] (annulus minus the flights' axial share, axial thickness as the flight converts it),
-// zone_length (default 4 particles.diameter), ramp_time, share. The scene adds it with
-// sys.add_force_field(fz::dem::as_force_field(zone)), zone = make_shared<BackPressureZone>(
-// back_pressure_params(c), sys.time()).
-fz::dem::BackPressureParams back_pressure_params(const Case& c);
+using BoundaryPressure = std::function<double(const InterfaceState&, const HandoffResult&)>;
+
+// The plug model's pressure at the DEM's downstream boundary x = dem_boundary_x [m]: with an end
+// pressure, the pressure at x that, carried downstream with the DEM's G, gives that end pressure
+// (secant on ln P over plug solves; fz::plug::InputError when none does); without one, the
+// hand-off's own profile read at x (forward from the transition).
+BoundaryPressure boundary_pressure(const PlugSection& section, double dem_boundary_x);
 
 }  // namespace fz::coupling

@@ -23,3 +23,11 @@ fz_test_exe(fz_physics_tests physics fz_dem)
 # The promises of the feedzone binary (folders, locks, signals, refusals): these tests run it.
 fz_test_exe(fz_reliability_tests reliability fz_app)
 add_dependencies(fz_reliability_tests feedzone)
+# The layering (dem/, plug/ <- coupling/ <- app/) read from the include lines; the planted tree's
+# two violations must make the same check fail.
+add_test(NAME Layering.IncludesFollowTheModules
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
+add_test(NAME Layering.PlantedViolationsFail
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/planted -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
+set_tests_properties(Layering.PlantedViolationsFail PROPERTIES
+                     PASS_REGULAR_EXPRESSION "dem/bad_wall.hpp includes \"coupling/feed_section.hpp\".*coupling/bad_driver.cpp includes \"app/config/case.hpp\"")

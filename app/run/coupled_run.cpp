@@ -6,7 +6,8 @@
 
 #include <fmt/core.h>
 
-#include "app/run/plug_alone.hpp"
+#include "app/config/coupling_inputs.hpp"
+#include "app/config/plug_case.hpp"
 
 namespace fz::coupling {
 

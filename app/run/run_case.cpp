@@ -6,6 +6,7 @@
 // runs of the same System at the plug's back pressure until the iteration settles.
 #include "app/run/run_case.hpp"
 
+#include "app/config/coupling_inputs.hpp"
 #include "app/run/dry_run.hpp"
 #include "app/output/case_files.hpp"
 #include "app/output/result_block.hpp"

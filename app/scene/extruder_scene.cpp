@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "app/scene/dem_scene.hpp"
-#include "coupling/feed_section.hpp"
+#include "app/config/coupling_inputs.hpp"
 #include "app/observe/measurements.hpp"
 #include "app/version.hpp"
 #if __has_include("app/output/checkpoint.hpp")

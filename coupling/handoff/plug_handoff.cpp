@@ -8,8 +8,6 @@
 #include <cmath>
 #include <string>
 
-#include "app/config/case.hpp"
-#include "app/run/plug_alone.hpp"
 #include "plug/errors.hpp"
 
 namespace fz::coupling {
@@ -82,28 +80,6 @@ HandoffResult solve_handoff(const fz::plug::PlugInput& base, const InterfaceStat
   }
   r.solution = fz::plug::solve_given_mass_flow(r.input, s.mass_flow);
   return r;
-}
-
-HandoffResult solve_handoff(const Case& c, const InterfaceState& s) {
-  const PlugCase pc = plug_case_from(c, s.position);
-  const double end = c.has("coupling.solids_conveying_length")
-                         ? c.real("coupling.solids_conveying_length")
-                         : c.real("plug_geometry.length");
-  const bool dem_rho = !c.has("coupling.bulk_density") || c.text("coupling.bulk_density") == "dem";
-  try {
-    return solve_handoff(pc.input, s, end, dem_rho);
-  } catch (const fz::plug::InputError& e) {
-    const std::string m = e.what();
-    if (m.rfind("hand-off: ", 0) == 0) {
-      const char* key = c.has("coupling.solids_conveying_length")
-                            ? "coupling.solids_conveying_length"
-                            : "plug_geometry.length";
-      if (m.find("solids-conveying") != std::string::npos)
-        throw InputError({fmt::format("{}: {}: {}", c.where(key), key, m)});
-      throw InputError({fmt::format("{}: {}", c.file().string(), m)});
-    }
-    throw plug_case_error(c, m);
-  }
 }
 
 }  // namespace fz::coupling

@@ -1,10 +1,11 @@
 // The DEM -> plug hand-off: from the DEM's values at the interface (mass flow, bulk density,
-// axial stress, position of the transition) and the case's [plug*] sections, the plug input for
-// the section from the transition to the end of the solids-conveying length, solved with the
-// DEM's mass flow given (plug::solve_given_mass_flow) for the pressure profile; and, for
-// comparison, the plug model's own open-discharge prediction for the same extruder. All values
-// are SI and pass through unchanged (P1 = the DEM's mean normal stress sigma, rho_b = phi rho_s,
-// theta from G via docs/plug-model.md eq 1.3).
+// axial stress, position of the transition) and the plug model's base input for the extruder, the
+// plug input for the section from the transition to the end of the solids-conveying length,
+// solved with the DEM's mass flow given (plug::solve_given_mass_flow) for the pressure profile;
+// and, for comparison, the plug model's own open-discharge prediction for the same extruder. All
+// values are SI and pass through unchanged (P1 = the DEM's mean normal stress sigma,
+// rho_b = phi rho_s, theta from G via docs/plug-model.md eq 1.3). The case side is
+// app/config/coupling_inputs.hpp.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -12,8 +13,6 @@
 #include "plug/solids_conveying.hpp"
 
 namespace fz::coupling {
-
-class Case;
 
 // What the DEM hands over at the interface. SI units.
 struct InterfaceState {
@@ -44,7 +43,7 @@ struct HandoffResult {
   double pressure_out() const { return solution.pressure_out; }  // [Pa]
 };
 
-// The plug input for the section: `base` (from the case, tables already in the section's own l)
+// The plug input for the section: `base` (tables already in the section's own l)
 // with length = section_end - interface.position, pressure_in = interface.stress and, when
 // use_dem_bulk_density, a constant bulk density interface.bulk_density. Throws
 // fz::plug::InputError for values the plug model refuses (it names the input).
@@ -54,12 +53,5 @@ fz::plug::PlugInput handoff_input(const fz::plug::PlugInput& base, const Interfa
 // Solves the section with G given, and the open-discharge comparison.
 HandoffResult solve_handoff(const fz::plug::PlugInput& base, const InterfaceState& s,
                             double section_end, bool use_dem_bulk_density = true);
-
-// The same from a case: the [plug*] sections (app/run/plug_alone.hpp, plug_case_from, with the
-// position tables taken in the DEM frame, i.e. shifted to start at the transition), section_end
-// = coupling.solids_conveying_length (default plug_geometry.length), bulk density from
-// coupling.bulk_density ("dem" or "case"). Refusals are fz::coupling::InputError naming the
-// file, line and key (or the interface value) at fault.
-HandoffResult solve_handoff(const Case& c, const InterfaceState& s);
 
 }  // namespace fz::coupling

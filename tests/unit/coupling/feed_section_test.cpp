@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "app/config/coupling_inputs.hpp"
 #include "app/config/case.hpp"
 #include "coupling/feed_section.hpp"
 #include "coupling/handoff/plug_handoff.hpp"
