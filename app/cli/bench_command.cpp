@@ -9,6 +9,7 @@
 // rotating STL mesh (whose tip has 0.254 mm clearance; ours has none). Prints one line per run
 // with particle-steps per second.
 #include "app/cli/bench_command.hpp"
+#include "app/cli/command.hpp"
 
 #include <chrono>
 #include <stdexcept>
@@ -188,6 +189,26 @@ int run_bench_command(const std::vector<std::string>& args) {
       sys.stats().neighbour_seconds - st0.neighbour_seconds,
       sys.stats().integrate_seconds - st0.integrate_seconds);
   return 0;
+}
+
+// ---- the command-line row
+
+namespace {
+
+void declare_bench(CLI::App& sub, CommandArgs&) {
+  sub.prefix_command();
+  sub.allow_extras();
+  sub.set_help_flag();  // `feedzone bench --help` is the benchmark's own
+}
+int run_bench(const CommandArgs& a) { return run_bench_command(a.rest); }
+
+}  // namespace
+
+const Command& bench_command_row() {
+  static const Command row{"bench",
+                           "Benchmarks (arguments are passed on; see feedzone bench --help)",
+                           declare_bench, run_bench};
+  return row;
 }
 
 }  // namespace fz::coupling

@@ -1,6 +1,7 @@
 // The export command (see export_command.hpp): reads a snapshot or the final checkpoint of a
 // run folder and writes it through write_pellet_file, atomically (FILE.tmp, then a rename).
 #include "app/cli/export_command.hpp"
+#include "app/cli/command.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -202,6 +203,28 @@ int run_export_command(const std::vector<std::string>& args) {
   fmt::print("feedzone: {} pellets of {} in {} ({})\n", table.pellets.size(), src.what,
              target.string(), format_name(format));
   return 0;
+}
+
+// ---- the command-line row
+
+namespace {
+
+void declare_export(CLI::App& sub, CommandArgs&) {  // options parsed by export_command.cpp
+  sub.prefix_command();
+  sub.allow_extras();
+  sub.set_help_flag();
+}
+int run_export(const CommandArgs& a) { return run_export_command(a.rest); }
+
+}  // namespace
+
+const Command& export_command_row() {
+  static const Command row{
+      "export",
+      "Write a run's pellets (a snapshot or the final state) as a LIGGGHTS data file or "
+      "a CSV",
+      declare_export, run_export};
+  return row;
 }
 
 }  // namespace fz::coupling

@@ -1,5 +1,6 @@
 // `feedzone transition`: the detector again on finished coupled runs (transition_command.hpp).
 #include "app/cli/transition_command.hpp"
+#include "app/cli/command.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -185,6 +186,33 @@ int run_transition_command(const std::vector<fs::path>& dirs,
     std::cout << "wrote " << csv.string() << "\n";
   }
   return 0;
+}
+
+// ---- the command-line row
+
+namespace {
+
+void declare_transition(CLI::App& sub, CommandArgs& a) {
+  sub.add_option("DIR", a.dirs, "Finished coupled run folders, or sweep folders (their runs)")
+      ->required();
+  sub.add_option("--set", a.sets, "Another criterion: coupling.key=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  sub.add_option("--csv", a.csv, "Also write the table to this CSV file");
+}
+int run_transition(const CommandArgs& a) {
+  std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
+  return run_transition_command(dirs, a.sets, a.csv);
+}
+
+}  // namespace
+
+const Command& transition_command_row() {
+  static const Command row{
+      "transition",
+      "Detect the transition again on finished coupled runs, with other criteria (no DEM run)",
+      declare_transition, run_transition};
+  return row;
 }
 
 }  // namespace fz::coupling
