@@ -6,6 +6,7 @@
 #include "app/cli/command.hpp"
 #include "app/config/case.hpp"
 #include "app/config/plausibility.hpp"
+#include "app/run/check_config.hpp"
 #include "app/run/run_case.hpp"
 
 namespace fz::coupling {
@@ -15,10 +16,13 @@ namespace {
 void declare_check(CLI::App& sub, CommandArgs& a) {
   add_case(sub, a);
   add_sets(sub, a);
+  sub.add_option("--from", a.from, "Check against this checkpoint too, as run --from would")
+      ->type_name("FILE.h5");
 }
 int run_check(const CommandArgs& a) {
   const Case c = Case::load(a.case_file, a.sets);
   // The set-up `feedzone run` does before its first step: what run refuses, check refuses.
+  check_config(c, a.from);
   std::string plan;
   const bool dem = check_run_set_up(c, &plan);
   for (const auto& w : unit_slip_warnings(c)) std::cerr << "feedzone: warning: " << w << "\n";

@@ -3,10 +3,11 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
+#include <optional>
 #include <string>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/plug_case.hpp"
 #include "plug/errors.hpp"
 
@@ -14,23 +15,26 @@ namespace fz::coupling {
 
 namespace {
 
+// The end of the plug section: coupling.solids_conveying_length, else plug_geometry.length.
 double section_end_of(const Case& c) {
-  return c.has("coupling.solids_conveying_length") ? c.real("coupling.solids_conveying_length")
-                                                   : c.real("plug_geometry.length");
+  const std::optional<double> given =
+      c.declared("coupling") ? read_coupling(c).solids_conveying_length : std::nullopt;
+  return given ? *given : c.real("plug_geometry.length");
 }
 
+// The DEM's bulk density at the interface (coupling.bulk_density = "dem", the default), or the
+// [plug_bulk_density] law.
 bool dem_bulk_density(const Case& c) {
-  return !c.has("coupling.bulk_density") || c.text("coupling.bulk_density") == "dem";
+  return !c.declared("coupling") ||
+         read_coupling(c).bulk_density == CouplingConfig::BulkDensity::dem;
 }
 
 }  // namespace
 
 HandoffResult solve_handoff(const Case& c, const InterfaceState& s) {
   const PlugCase pc = plug_case_from(c, s.position);
-  const double end = c.has("coupling.solids_conveying_length")
-                         ? c.real("coupling.solids_conveying_length")
-                         : c.real("plug_geometry.length");
-  const bool dem_rho = !c.has("coupling.bulk_density") || c.text("coupling.bulk_density") == "dem";
+  const double end = section_end_of(c);
+  const bool dem_rho = dem_bulk_density(c);
   try {
     return solve_handoff(pc.input, s, end, dem_rho);
   } catch (const fz::plug::InputError& e) {
@@ -60,52 +64,30 @@ PlugSide plug_side_from_case(const Case& c, double dem_boundary_x) {
   return side;
 }
 
-FeedSectionSettings feed_section_settings(const Case& c) {
+FeedSectionSettings feed_section_settings(const CaseConfig& k) {
   FeedSectionSettings s;
-  if (!c.declared("coupling")) return s;
-  s.mode = c.text("coupling.mode") == "two_way" ? FeedSectionSettings::Mode::two_way
-                                                : FeedSectionSettings::Mode::one_way;
-  s.relaxation = c.real("coupling.relaxation");
-  s.pressure_tolerance = c.real("coupling.pressure_tolerance");
-  s.mass_flow_tolerance = c.real("coupling.mass_flow_tolerance");
-  s.max_iterations = static_cast<int>(c.integer("coupling.max_iterations"));
-  if (c.declared("back_pressure")) s.initial_back_pressure = c.real("back_pressure.pressure");
+  if (!k.coupling) return s;
+  s.mode = k.coupling->mode;
+  s.relaxation = k.coupling->relaxation;
+  s.pressure_tolerance = k.coupling->pressure_tolerance;
+  s.mass_flow_tolerance = k.coupling->mass_flow_tolerance;
+  s.max_iterations = k.coupling->max_iterations;
+  if (k.back_pressure) s.initial_back_pressure = k.back_pressure->pressure;
   return s;
 }
 
-TransitionCriteria transition_criteria(const Case& c) {
-  TransitionCriteria t;
-  if (!c.declared("coupling")) return t;
-  t.min_packing = c.real("coupling.min_packing");
-  t.min_coordination = c.real("coupling.min_coordination");
-  if (c.has("coupling.min_pressure")) t.min_pressure = c.real("coupling.min_pressure");
-  if (c.has("coupling.max_fluctuation")) t.max_fluctuation = c.real("coupling.max_fluctuation");
-  if (c.has("coupling.sustain_length")) t.sustain_length = c.real("coupling.sustain_length");
-  t.windows_required = static_cast<std::size_t>(c.integer("coupling.windows_required"));
-  t.onset = c.text("coupling.onset") == "first" ? TransitionCriteria::Onset::first
-                                                : TransitionCriteria::Onset::persistent;
-  return t;
+TransitionCriteria transition_criteria(const CaseConfig& k) {
+  return k.coupling ? k.coupling->criteria : TransitionCriteria{};
 }
 
+FeedSectionSettings feed_section_settings(const Case& c) {
+  return feed_section_settings(read_config(c));
+}
+TransitionCriteria transition_criteria(const Case& c) {
+  return transition_criteria(read_config(c));
+}
 fz::dem::BackPressureParams back_pressure_params(const Case& c) {
-  fz::dem::BackPressureParams p;
-  const double Rb = 0.5 * c.real("barrel.diameter"), H = c.real("screw.channel_depth");
-  const double L = c.real("screw.lead"), e = c.real("screw.flight_thickness");
-  const double Rr = Rb - H;
-  double a = e;  // axial flight thickness, as dem/walls/helical_flight.hpp converts a normal one
-  if (c.text("screw.flight_thickness_kind") == "normal") {
-    const double rref = 0.5 * (Rr + Rb), b = L / (2 * M_PI);
-    a = e * std::sqrt(rref * rref + b * b) / rref;
-  }
-  p.area = fz::dem::screw_channel_area(Rb, Rr, a, static_cast<int>(c.integer("screw.flights")), L);
-  p.x_end = c.real("screw.length");
-  p.pressure = c.real("back_pressure.pressure");
-  p.zone_length = c.has("back_pressure.zone_length") ? c.real("back_pressure.zone_length")
-                                                     : 4 * c.real("particles.diameter");
-  p.ramp_time = c.real("back_pressure.ramp_time");
-  p.share = c.text("back_pressure.share") == "equal" ? fz::dem::BackPressureParams::Share::equal
-                                                     : fz::dem::BackPressureParams::Share::projected_area;
-  return p;
+  return read_config(c).back_pressure_params();
 }
 
 }  // namespace fz::coupling

@@ -12,6 +12,7 @@
 namespace fz::coupling {
 
 class Case;
+struct CaseConfig;
 
 // The hand-off from a case: the [plug*] sections (app/config/plug_case.hpp, plug_case_from, with
 // the position tables taken in the DEM frame, i.e. shifted to start at the transition),
@@ -26,15 +27,18 @@ HandoffResult solve_handoff(const Case& c, const InterfaceState& s);
 // side.
 PlugSide plug_side_from_case(const Case& c, double dem_boundary_x);
 
-// The [coupling] section's settings (mode, relaxation, tolerances, max iterations).
+// The [coupling] section's settings (mode, relaxation, tolerances, max iterations; the first
+// back pressure from [back_pressure]); the defaults without [coupling].
+FeedSectionSettings feed_section_settings(const CaseConfig& k);
 FeedSectionSettings feed_section_settings(const Case& c);
 // The [coupling] section's criteria (thresholds, sustain length, windows required).
+TransitionCriteria transition_criteria(const CaseConfig& k);
 TransitionCriteria transition_criteria(const Case& c);
 // The [back_pressure] zone for the extruder scene: x_end = screw.length, A from [barrel] and
 // [screw] (annulus minus the flights' axial share, axial thickness as the flight converts it),
 // zone_length (default 4 particles.diameter), ramp_time, share. The scene adds it with
 // sys.add_force_field(fz::dem::as_force_field(zone)), zone = make_shared<BackPressureZone>(
-// back_pressure_params(c), sys.time()).
+// back_pressure_params(c), sys.time()). CaseConfig::back_pressure_params is the same.
 fz::dem::BackPressureParams back_pressure_params(const Case& c);
 
 }  // namespace fz::coupling

@@ -1,5 +1,6 @@
 // The feed-limit verdict of an extruder run (see the header).
 #include "app/observe/feed_limit.hpp"
+#include "app/config/case_config.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -18,8 +19,9 @@ std::string judge_feed_limit(const FeedLimitFigures& f) {
 void report_feed_limit(const Case& c, const dem::System& sys, const ExtruderScene& ex,
                        const dem::ChannelProfile* along, Summary& s) {
   if (!c.declared("hopper") || !along || along->observations() == 0) return;
-  const double xh = c.real("hopper.position"), half = 0.5 * c.real("hopper.length");
-  const double width = c.real("hopper.width");
+  const HopperConfig h = read_hopper(c);
+  const double xh = h.position, half = 0.5 * h.length;
+  const double width = h.width;
   FeedLimitFigures f;
 
   // Channel under the opening: the along-channel bins whose centre lies under it, by volume.

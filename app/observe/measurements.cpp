@@ -1,5 +1,6 @@
 // The run's observers: schedule, time series, profiles, coordination, snapshots, results files.
 #include "app/observe/measurements.hpp"
+#include "app/config/case_config.hpp"
 
 #include "app/observe/steady_output.hpp"
 
@@ -109,14 +110,55 @@ Table profile_table(const dem::ProfileData& d, const std::string& group, double 
 
 }  // namespace
 
+dem::HelicalFrame measuring_frame(const Case& c, dem::HelicalFlightParams flights) {
+  // A periodic section's flights overhang the period by a lead at each end: the frame covers the
+  // period itself (the same helix, started one lead later).
+  if (c.declared("periodic")) {
+    flights.x0 = 0;
+    flights.x1 = read_periodic(c).length;
+    flights.start_angle += 2 * kPi;
+  }
+  return dem::HelicalFrame(flights);
+}
+
+void check_measuring_sections(const Case& c, const dem::HelicalFrame& frame,
+                              double barrel_diameter) {
+  const OutputConfig o = read_output(c);
+  const double x_lo = frame.x0(), x_hi = frame.x1();
+  const double xf = o.flow_section_LD * barrel_diameter;
+  if (!(xf > x_lo && xf < x_hi))
+    throw InputError({fmt::format(
+        "{}: output.flow_section_LD = {} puts the flow cross-section at x = {:.4g} m, outside the "
+        "screw ({:.4g} .. {:.4g} m); allowed: {:.4g} < flow_section_LD < {:.4g}",
+        c.where("output.flow_section_LD"), o.flow_section_LD, xf, x_lo, x_hi,
+        x_lo / barrel_diameter, x_hi / barrel_diameter)});
+  // The margin ChannelProfile demands (dem/observers/channel_profile.cpp): half a pitch for the
+  // window's recentring plus the channel bin's own half-width, at both ends of the flights.
+  const dem::AcrossChannelBins across;  // the observers' defaults (lab_angle)
+  const double ds = o.profile_bin_rad;
+  const double x_across = o.across_LD * barrel_diameter;
+  const double margin = 0.5 * frame.pitch() + 0.5 * ds * frame.helix_b() +
+                        (across.lab_angle ? 0.5 * frame.pitch() : 0.0);
+  const double a_lo = frame.x0() + margin, a_hi = frame.x1() - margin;
+  if (!(x_across >= a_lo && x_across <= a_hi))
+    throw InputError({fmt::format(
+        "{}: output.across_LD = {} puts the across-channel window at x = {:.4g} m, not inside the "
+        "screw's flights ({:.4g} .. {:.4g} m) with half a pitch and half a bin to spare; allowed: "
+        "{:.4g} <= across_LD <= {:.4g}",
+        c.where("output.across_LD"), o.across_LD, x_across, frame.x0(), frame.x1(),
+        a_lo / barrel_diameter, a_hi / barrel_diameter)});
+}
+
 Measurements::Measurements(const Case& c, const dem::System& sys, const ExtruderScene* ex,
                            double t_begin, double t_end)
     : t_begin_(t_begin), t_end_(t_end) {
-  every_rad_ = c.real("output.observe_every_deg") * kPi / 180;
-  interval_s_ = c.real("output.observe_interval_s");
-  steady_tolerance_ = c.real("output.steady_tolerance");
-  window_start_ = t_begin + c.real("output.average_start_fraction") * (t_end - t_begin);
-  snapshot_rad_ = 2 * kPi * c.real("output.snapshot_every_turns");
+  const CaseConfig k = read_config(c);
+  const OutputConfig& o = k.output;
+  every_rad_ = o.observe_every_deg * kPi / 180;
+  interval_s_ = o.observe_interval_s;
+  steady_tolerance_ = o.steady_tolerance;
+  window_start_ = t_begin + o.average_start_fraction * (t_end - t_begin);
+  snapshot_rad_ = 2 * kPi * o.snapshot_every_turns;
   next_snapshot_rad_ = snapshot_rad_;
   series_.assign(kNSeries, {});
   coord_window_.assign(kMaxCoordination + 1, 0.0);
@@ -127,31 +169,16 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   barrel_diameter_ = 2 * ex->barrel_radius;
   const dem::HelicalFlight* flight = find_flight(sys, *ex);
   if (!flight) return;
-  // A periodic section's flights overhang the period by a lead at each end: the frame covers the
-  // period itself (the same helix, started one lead later).
-  dem::HelicalFlightParams fp = flight->params();
-  if (ex->periodic) {
-    fp.x0 = 0;
-    fp.x1 = c.real("periodic.length");
-    fp.start_angle += 2 * kPi;
-  }
-  frame_.emplace(fp);
-  const double x_lo = frame_->x0(), x_hi = frame_->x1();
-  const double xf = c.real("output.flow_section_LD") * barrel_diameter_;
-  if (!(xf > x_lo && xf < x_hi))
-    throw InputError({fmt::format(
-        "{}: output.flow_section_LD = {} puts the flow cross-section at x = {:.4g} m, outside the "
-        "screw ({:.4g} .. {:.4g} m); allowed: {:.4g} < flow_section_LD < {:.4g}",
-        c.where("output.flow_section_LD"), c.real("output.flow_section_LD"), xf, x_lo, x_hi,
-        x_lo / barrel_diameter_, x_hi / barrel_diameter_)});
-  flow_.emplace(xf);
+  frame_.emplace(measuring_frame(c, flight->params()));
+  check_measuring_sections(c, *frame_, barrel_diameter_);
+  flow_.emplace(o.flow_section_LD * barrel_diameter_);
 
   dem::ProfileFields fields;
   fields.scalar_names = {"coordination"};
   fields.scalar_units = {"1"};
   fields.love_weber = true;
   dem::AlongChannelBins along;
-  along.ds = c.real("output.profile_bin_rad");
+  along.ds = o.profile_bin_rad;
   along_.emplace(*frame_, along, fields);
   dem::AlongChannelBins turn;
   turn.ds = 2 * kPi;
@@ -159,29 +186,17 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   turns_ = per_turn_->bins();
 
   dem::AcrossChannelBins across;
-  across.x_position = c.real("output.across_LD") * barrel_diameter_;
-  across.n_w = static_cast<int>(c.integer("output.across_bins"));
+  across.x_position = o.across_LD * barrel_diameter_;
+  across.n_w = static_cast<int>(o.across_bins);
   across.ds = along.ds;
-  // The margin ChannelProfile demands (dem/observers/channel_profile.cpp): half a pitch for the
-  // window's recentring plus the channel bin's own half-width, at both ends of the flights.
-  const double margin = 0.5 * frame_->pitch() + 0.5 * along.ds * frame_->helix_b() +
-                        (across.lab_angle ? 0.5 * frame_->pitch() : 0.0);
-  const double a_lo = frame_->x0() + margin, a_hi = frame_->x1() - margin;
-  if (!(across.x_position >= a_lo && across.x_position <= a_hi))
-    throw InputError({fmt::format(
-        "{}: output.across_LD = {} puts the across-channel window at x = {:.4g} m, not inside the "
-        "screw's flights ({:.4g} .. {:.4g} m) with half a pitch and half a bin to spare; allowed: "
-        "{:.4g} <= across_LD <= {:.4g}",
-        c.where("output.across_LD"), c.real("output.across_LD"), across.x_position, frame_->x0(),
-        frame_->x1(), a_lo / barrel_diameter_, a_hi / barrel_diameter_)});
   across_.emplace(*frame_, across, fields);
 
   // Transition windows for the coupling: whole observations, so that a window's length does not
   // depend on rounding of the accumulated rotation.
-  if (c.declared("coupling")) {
+  if (k.coupling) {
     window_obs_ = static_cast<std::size_t>(std::max<long>(
-        1, std::lround(c.real("coupling.window_revolutions") * 2 * kPi / every_rad_)));
-    max_windows_ = static_cast<std::size_t>(c.integer("coupling.windows"));
+        1, std::lround(k.coupling->window_revolutions * 2 * kPi / every_rad_)));
+    max_windows_ = static_cast<std::size_t>(k.coupling->windows);
     window_bin_width_ = along.ds * frame_->helix_b();
   }
 }

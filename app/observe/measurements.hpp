@@ -53,6 +53,14 @@ struct TransitionWindow {
   double turns_first = 0, turns_last = 0;  // screw turns since the run's start at those
 };
 
+// The helical frame the observers measure in: the flights' own, over the period itself for a
+// periodic section.
+dem::HelicalFrame measuring_frame(const Case& c, dem::HelicalFlightParams flights);
+// InputError when output.flow_section_LD lies outside the frame's flights or output.across_LD
+// leaves less than half a pitch and half a bin to either end (what ChannelProfile needs).
+void check_measuring_sections(const Case& c, const dem::HelicalFrame& frame,
+                              double barrel_diameter);
+
 class Measurements {
  public:
   // t_begin, t_end: the simulated times the run covers [s]. Throws InputError for an output key

@@ -1,6 +1,7 @@
 // Starting a run from a checkpoint, writing checkpoints during it, and `--resume` (see
 // checkpointing.hpp).
 #include "app/run/checkpointing.hpp"
+#include "app/config/case_config.hpp"
 #include "app/observe/measurements.hpp"
 
 #include <fmt/format.h>
@@ -87,15 +88,21 @@ void refuse_other_scene(const CheckpointData& data, const fs::path& file, const 
         file.string(), diff)});
 }
 
-// Restores data into the scene, refusing what does not fit it.
-void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c) {
+// The scene keys and the contact law: what the case alone must share with the checkpoint.
+void refuse_other_case(const CheckpointData& data, const fs::path& file, const Case& c) {
   refuse_other_scene(data, file, c);
-  const auto& st = data.state;
-  if (data.meta.law != scene.law || st.contacts.law != scene.law)
+  const std::string law = read_contact(c).law;
+  if (data.meta.law != law || data.state.contacts.law != law)
     throw InputError({fmt::format(
         "{}: the checkpoint's contact law is '{}' but the case's is '{}' ({}); a run can only "
         "continue with the law its contact histories belong to",
-        file.string(), data.meta.law, scene.law, c.where("contact.law"))});
+        file.string(), data.meta.law, law, c.where("contact.law"))});
+}
+
+// Restores data into the scene, refusing what does not fit it.
+void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c) {
+  refuse_other_case(data, file, c);
+  const auto& st = data.state;
   if (st.wall_angle.size() != scene.system.walls().size())
     throw InputError({fmt::format(
         "{}: the checkpoint has {} wall(s) but the case's scene has {}; a run can only continue "
@@ -177,6 +184,10 @@ void restore_extruder(ExtruderScene& ex, const CheckpointMeta& m, const fs::path
 
 }  // namespace
 
+void check_start_from(const Case& c, const fs::path& file) {
+  refuse_other_case(read_or_refuse(file), file, c);
+}
+
 RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps) {
   RunSpan span;
   span.end_step = steps;
@@ -238,7 +249,7 @@ Checkpointer::Checkpointer(const Case& c, const RunOptions& opt, const DemScene&
   // A resume continues the run's intent: one started with --force replaces the old folder too.
   meta_.integers["force"] = opt.force ? 1 : 0;
   if (!span.started_from.empty()) meta_.strings["started_from"] = span.started_from;
-  const double interval = c.real("output.checkpoint_interval");
+  const double interval = read_output(c).checkpoint_interval;
   if (interval > 0)
     interval_steps_ =
         std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / scene.time_step.dt)));

@@ -34,6 +34,10 @@ struct RunSpan {
   CheckpointMeta resumed_meta;
 };
 
+// What --from FILE needs of the case alone: a readable checkpoint made in the same scene (the
+// barrel, screw and hopper keys) with the same contact law. InputError naming the file and keys.
+void check_start_from(const Case& c, const std::filesystem::path& file);
+
 // A fresh run covers [0, steps). With opt.from it restores that file into the scene and covers
 // [saved step, saved step + steps); with opt.resume_file it restores that checkpoint and covers
 // what is left of the span the checkpoint records. A file that cannot be read, or whose law or

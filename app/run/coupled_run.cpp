@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "app/config/case_config.hpp"
 #include "app/config/coupling_inputs.hpp"
 #include "app/config/plug_case.hpp"
 
@@ -50,25 +51,26 @@ Summary open_discharge_summary(const fz::plug::OpenDischarge& o, double bulk_den
 }  // namespace
 
 CouplingSetup coupling_setup(const Case& c) {
+  const CaseConfig cfg = read_config(c);
   CouplingSetup k;
-  k.criteria = transition_criteria(c);
-  k.settings = feed_section_settings(c);
+  k.criteria = transition_criteria(cfg);
+  k.settings = feed_section_settings(cfg);
   try {
     k.criteria.validate();
     k.settings.validate();
   } catch (const std::invalid_argument& e) {
     throw InputError({fmt::format("{}: [coupling]: {}", c.where("coupling"), e.what())});
   }
-  k.scale = ChannelScale{c.real("barrel.diameter"), c.real("screw.lead"), 0.0};
-  k.dem_end = c.real("screw.length");
-  k.pellet_density = c.real("particles.density");
-  k.revolutions = static_cast<double>(c.integer("coupling.windows")) *
-                  c.real("coupling.window_revolutions");
+  k.scale = ChannelScale{cfg.barrel.value().diameter, cfg.screw.value().lead, 0.0};
+  k.dem_end = cfg.screw->length.value();
+  k.pellet_density = cfg.particles.value().density;
+  k.revolutions = static_cast<double>(cfg.coupling.value().windows) *
+                  cfg.coupling->window_revolutions;
   // Where to hand over when no plug forms inside the DEM: the zone's upstream face, where the
   // bed carries the back pressure by construction. Without a zone there is no such place: the
   // run reports "none inside the DEM domain" and solves no plug section.
-  if (c.declared("back_pressure")) {
-    const auto bp = back_pressure_params(c);
+  if (cfg.back_pressure) {
+    const auto bp = cfg.back_pressure_params();
     k.settings.fallback_interface_position = bp.x_end - bp.zone_length;
   }
   // A persistent plug must hold to the DEM's end: the zone's upstream face, else the screw's end.
@@ -87,8 +89,8 @@ DemRecord dem_outcome(const CouplingSetup& k, const Measurements& m, const Case&
         "= {} turns ({} observations), inside the averaging window after "
         "output.average_start_fraction = {} of run.duration; lengthen run.duration or shorten "
         "the windows",
-        c.where("run.duration"), c.real("coupling.window_revolutions"),
-        m.observations_per_window(), c.real("output.average_start_fraction"))});
+        c.where("run.duration"), read_coupling(c).window_revolutions,
+        m.observations_per_window(), read_output(c).average_start_fraction)});
   DemRecord r;
   r.windows = profiles.size();
   r.t_first = m.windows_time_first();

@@ -1,5 +1,6 @@
 // The run's plan before it starts (dry_run.hpp).
 #include "app/run/dry_run.hpp"
+#include "app/config/case_config.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,33 +29,42 @@ double static_overlap_fraction(double pressure, double diameter, double stiffnes
 }
 
 DryRun plan_run(const Case& c, const DemScene& scene) {
+  const CaseConfig k = read_config(c);
+  const RunConfig& run = k.run.value();
+  const ParticlesConfig& particles = k.particles.value();
   DryRun r;
   r.dt = scene.time_step.dt;
   r.dt_limit = scene.time_step.stable_limit;
   r.dt_automatic = scene.time_step.automatic;
-  r.steps = static_cast<std::uint64_t>(std::ceil(c.real("run.duration") / r.dt - 1e-9));
+  r.steps = static_cast<std::uint64_t>(std::ceil(run.duration / r.dt - 1e-9));
   r.pellets_start = scene.system.particles().size();
   r.pellets_expected = r.pellets_start;
   r.pellets_basis = "placed at the start";
-  const double d = c.real("particles.diameter");
+  const double d = particles.diameter;
   const double v_pellet = kPi / 6 * d * d * d;
-  const double m_pellet = c.real("particles.density") * v_pellet;
-  if (c.declared("feed") && scene.extruder) {
-    const auto count = static_cast<double>(c.integer("particles.count"));
+  const double m_pellet = particles.density * v_pellet;
+  if (k.feed && scene.extruder) {
+    const FeedConfig& feed = *k.feed;
+    const HopperConfig& hopper_cfg = k.hopper.value();
+    const auto count = static_cast<double>(particles.count.value());
     const auto& ex = *scene.extruder;
     // What channel and hopper hold when full: the most a feed can keep in the domain.
     const double channel = kPi * (ex.barrel_radius * ex.barrel_radius - ex.root_radius * ex.root_radius) *
-                           c.real("screw.length");
-    const double hopper_height = c.text("feed.mode") == "level" ? c.real("feed.level")
-                                                                 : c.real("hopper.height");
-    const double hopper = c.real("hopper.length") * c.real("hopper.width") * hopper_height;
+                           k.screw.value().length.value();
+    const double hopper_height =
+        feed.mode == dem::FeedMode::Level ? feed.level.value() : hopper_cfg.height;
+    const double hopper = hopper_cfg.length * hopper_cfg.width * hopper_height;
     const double capacity = kFillPacking * (channel + hopper) / v_pellet;
     double fed = count;
-    const std::string mode = c.text("feed.mode");
-    const double rpm = c.has("kinematics.rpm") ? c.real("kinematics.rpm") : 0.0;
-    const double turns = std::abs(rpm) / 60 * c.real("run.duration");
-    if (mode == "per_quarter_turn") fed = std::min(count, c.real("feed.per_quarter_turn") * 4 * turns);
-    if (mode == "mass_rate") fed = std::min(count, c.real("feed.mass_rate") / 3600 * c.real("run.duration") / m_pellet);
+    const double rpm = k.kinematics && k.kinematics->rpm ? *k.kinematics->rpm : 0.0;
+    const double turns = std::abs(rpm) / 60 * run.duration;
+    if (feed.mode == dem::FeedMode::PerQuarterTurn)
+      fed = std::min(count, feed.per_quarter_turn.value() * 4 * turns);
+    if (feed.mode == dem::FeedMode::MassRate)
+      fed = std::min(count, feed.mass_rate.value() / 3600 * run.duration / m_pellet);
+    const char* mode = feed.mode == dem::FeedMode::PerQuarterTurn ? "per_quarter_turn"
+                       : feed.mode == dem::FeedMode::MassRate     ? "mass_rate"
+                                                                  : "level";
     r.pellets_expected = static_cast<std::uint64_t>(
         std::max<double>(static_cast<double>(r.pellets_start), std::min(fed, capacity)));
     r.pellets_basis = fed <= capacity
@@ -62,11 +72,11 @@ DryRun plan_run(const Case& c, const DemScene& scene) {
                           : "what channel and hopper hold when full (packing 0.6)";
   }
   r.particle_steps = static_cast<double>(r.pellets_expected) * static_cast<double>(r.steps);
-  r.rate = c.text("contact.law") == "linear" ? kRateLinear : kRateWaltonBraun;
+  r.rate = k.contact.value().law == "linear" ? kRateLinear : kRateWaltonBraun;
   r.wall_seconds = r.particle_steps / r.rate;
-  if (c.has("back_pressure.pressure"))
+  if (k.back_pressure)
     r.overlap_at_back_pressure =
-        static_overlap_fraction(c.real("back_pressure.pressure"), d, c.real("contact.stiffness"));
+        static_overlap_fraction(k.back_pressure->pressure, d, k.contact->stiffness);
   return r;
 }
 
@@ -86,7 +96,7 @@ std::string describe(const DryRun& r, const Case& c) {
     const double o = *r.overlap_at_back_pressure;
     s += fmt::format("  static overlap at back_pressure.pressure = {:.4g} Pa: about {:.2g} % of the "
                      "diameter with contact.stiffness = {:.4g} N/m{}\n",
-                     c.real("back_pressure.pressure"), 100 * o, c.real("contact.stiffness"),
+                     read_back_pressure(c).pressure, 100 * o, read_contact(c).stiffness,
                      o > 0.01 ? " (above 1 %: packing and coordination are no longer those of rigid "
                                 "pellets; docs/materials.md gives the stiffness the pressure needs)"
                               : "");

@@ -6,6 +6,7 @@
 // runs of the same System at the plug's back pressure until the iteration settles.
 #include "app/run/run_case.hpp"
 
+#include "app/config/case_config.hpp"
 #include "app/config/coupling_inputs.hpp"
 #include "app/run/dry_run.hpp"
 #include "app/output/case_files.hpp"
@@ -22,6 +23,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include "app/run/check_config.hpp"
 #include "app/run/checkpointing.hpp"
 #include "app/run/coupled_run.hpp"
 #include "app/scene/dem_scene.hpp"
@@ -111,25 +113,13 @@ Summary ledger(const dem::System& sys) {
   return l;
 }
 
-// A case that declares none of the DEM's sections but some of the plug model's is for
-// `feedzone plug`.
-bool plug_only(const Case& c) {
-  for (const char* s : {"run", "particles", "insert", "contact", "walls", "screw", "barrel",
-                        "hopper", "feed", "coupling", "back_pressure", "prefill"})
-    if (c.declared(s)) return false;
-  for (const char* s : {"plug", "plug_geometry", "plug_operation", "plug_friction",
-                        "plug_bulk_density", "plug_stress_ratios", "plug_solver"})
-    if (c.declared(s)) return true;
-  return false;
-}
-
 }  // namespace
 
 bool check_run_set_up(const Case& c, std::string* plan) {
   if (plug_only(c)) return false;
   DemScene scene = build_dem_scene(c);
   if (c.declared("coupling")) coupling_setup(c);
-  const double t_end = c.real("run.duration");
+  const double t_end = read_run(c).duration;
   Measurements m(c, scene.system, scene.extruder.get(), scene.system.time(),
                  scene.system.time() + t_end);
   if (plan) *plan = describe(plan_run(c, scene), c);
@@ -137,6 +127,9 @@ bool check_run_set_up(const Case& c, std::string* plan) {
 }
 
 int run_case(const Case& c, const RunOptions& opt) {
+  // Everything the case alone can refuse, before anything is built (a resumed run's checkpoint
+  // is checked when it is restored).
+  check_config(c, opt.resume_file.empty() ? opt.from : std::filesystem::path{});
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   install_stop_handlers();
@@ -146,12 +139,13 @@ int run_case(const Case& c, const RunOptions& opt) {
   const bool coupled = c.declared("coupling");
   std::optional<CouplingSetup> coupling;
   if (coupled) coupling = coupling_setup(c);  // InputError here too
-  const double duration = c.real("run.duration");
+  const RunConfig run_cfg = read_run(c);
+  const double duration = run_cfg.duration;
   // --from / --resume: the saved state replaces the scene's (InputError here when it does not fit).
   const RunSpan span = start_run(
       c, opt, scene, static_cast<std::uint64_t>(std::ceil(duration / scene.time_step.dt - 1e-9)));
   const std::uint64_t steps = span.end_step;
-  double interval = c.real("run.progress_interval");
+  double interval = run_cfg.progress_interval;
   if (interval == 0) interval = duration / 20;
   const auto steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / scene.time_step.dt));
 
@@ -166,7 +160,8 @@ int run_case(const Case& c, const RunOptions& opt) {
 
   OutputDir out = opt.resume_file.empty() ? OutputDir(opt.out_dir, opt.force)
                                            : OutputDir(opt.out_dir, opt.force, OutputDir::Resume{});
-  if (!c.flag("output.summary_only"))
+  const OutputConfig output = read_output(c);
+  if (!output.summary_only)
     scene.measurements->set_folder(out.staging(), span.resumed ? sys.steps() : 0);
   Checkpointer checkpoints(c, opt, scene, span, out.path("checkpoint.h5"), out.dir());
   if (opt.after_set_up) opt.after_set_up();
@@ -254,7 +249,7 @@ int run_case(const Case& c, const RunOptions& opt) {
           // windows x window_revolutions turns and half an observation interval more, so that
           // rounding of the accumulated angle cannot cost the last observation.
           const double rad = 2 * std::numbers::pi * coupling->revolutions +
-                             0.5 * c.real("output.observe_every_deg") * std::numbers::pi / 180;
+                             0.5 * output.observe_every_deg * std::numbers::pi / 180;
           const auto n = static_cast<std::uint64_t>(
               std::ceil(rad / (std::abs(screw_omega(rpm)) * dt)));
           fmt::print("  coupling iteration {}: back pressure {:.6g} Pa, {:.4g} more revolutions "
@@ -364,7 +359,7 @@ int run_case(const Case& c, const RunOptions& opt) {
     s.set("checkpoint_write_seconds", checkpoints.seconds_writing());
     if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
     if (!scene.extruder) report_poured_bed(sys, s);  // a pour: bulk density, surface slope
-    const bool files = !c.flag("output.summary_only");
+    const bool files = !output.summary_only;
     if (!dem_runs.empty() && files)
       for (auto& tb : coupling_tables(dem_runs.back().outcome.transition, plug, history))
         scene.measurements->add_table(std::move(tb));
@@ -397,7 +392,7 @@ int run_case(const Case& c, const RunOptions& opt) {
     out.commit();
     fmt::print("feedzone: results in {}\n", out.dir().string());
     // The figures, from the committed results (a missing matplotlib is a warning, not a failure).
-    if (!c.flag("output.summary_only") && c.flag("output.plots")) {
+    if (!output.summary_only && output.plots) {
       try {
         const auto figures = make_plots(out.dir());
         fmt::print("feedzone: {} figure(s) in {}\n", figures.size(), (out.dir() / "figures").string());

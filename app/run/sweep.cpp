@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/run/check_config.hpp"
 #include "app/run/checkpointing.hpp"
 #include "app/output/checkpoint.hpp"
 #include "app/output/output_dir.hpp"
@@ -427,6 +428,8 @@ Batch::Batch(BatchOptions opt, std::vector<BatchJob> jobs)
           for (const auto& line : e.errors()) errors.push_back(line);
         }
       }
+      // What the run would refuse of its case (a resumed run's checkpoint is its own).
+      if (plan != Plan::keep) check_config(c, plan == Plan::resume ? fs::path{} : opt_.from);
       cases_.push_back(std::move(c));
     } catch (const InputError& e) {
       for (const auto& line : e.errors()) errors.push_back(fmt::format("{}: {}", job.label, line));

@@ -1,5 +1,6 @@
 // Channel fill from the case (see channel_fill_scene.hpp).
 #include "app/scene/channel_fill_scene.hpp"
+#include "app/config/case_config.hpp"
 
 #include <fmt/core.h>
 #include <fmt/format.h>
@@ -54,17 +55,20 @@ void settle(dem::System& sys, const ExtruderScene& ex, double settle_time, Summa
 Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
                            const dem::ChannelRegion& ch) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double d = c.real("particles.diameter"), spread = c.real("particles.diameter_spread");
-  const double rho = c.real("particles.density");
-  const auto seed = static_cast<std::uint64_t>(c.integer("run.seed"));
-  const std::string method = c.declared("fill") ? c.text("fill.method") : "random";
+  const CaseConfig k = read_config(c);
+  const ParticlesConfig& particles = k.particles.value();
+  const double d = particles.diameter, spread = particles.diameter_spread;
+  const double rho = particles.density;
+  const std::uint64_t seed = k.run.value().seed;
+  const bool lattice = k.fill && k.fill->method == FillConfig::Method::lattice;
+  const std::string method = lattice ? "lattice" : "random";
   dem::Random rng(seed);
   Summary s;
   s.set("method", method);
   // Mean pellet volume of the uniform diameter distribution: <d^3> = d^3 (1 + s^2).
   const double v_mean = std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
   if (method == "random") {
-    const auto count = static_cast<std::uint64_t>(c.integer("particles.count"));
+    const std::uint64_t count = particles.count.value();
     dem::ChannelFillRequest req;
     req.x0 = ch.x0;
     req.x1 = ch.x1;
@@ -74,7 +78,7 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
     req.diameter = d;
     req.spread = spread;
     req.density = rho;
-    req.velocity = c.vec3("particles.velocity");
+    req.velocity = particles.velocity;
     const auto placed = dem::fill_channel(sys, req, rng);
     const double solid = static_cast<double>(count) * std::numbers::pi / 6 * d * d * d;
     const double annulus = std::numbers::pi *
@@ -97,16 +101,18 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   const dem::DensePacking dense = dem::dense_channel_packing(sys, ch, dmax);
   std::uint64_t count = 0;
   std::string key;
-  if (c.has("fill.degree_of_fill")) {
+  const FillConfig& fill = k.fill.value();
+  if (fill.degree_of_fill) {
     key = "fill.degree_of_fill";
-    count =
-        static_cast<std::uint64_t>(std::llround(c.real(key) * static_cast<double>(dense.sites)));
-  } else if (c.has("fill.packing_fraction")) {
+    count = static_cast<std::uint64_t>(
+        std::llround(*fill.degree_of_fill * static_cast<double>(dense.sites)));
+  } else if (fill.packing_fraction) {
     key = "fill.packing_fraction";
-    count = static_cast<std::uint64_t>(std::llround(c.real(key) * dense.channel_volume / v_mean));
+    count = static_cast<std::uint64_t>(
+        std::llround(*fill.packing_fraction * dense.channel_volume / v_mean));
   } else {
     key = "particles.count";
-    count = static_cast<std::uint64_t>(c.integer(key));
+    count = particles.count.value();
   }
   if (count > dense.sites)
     throw InputError({fmt::format(
@@ -125,7 +131,7 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   req.diameter = d;
   req.spread = spread;
   req.density = rho;
-  req.velocity = c.vec3("particles.velocity");
+  req.velocity = particles.velocity;
   req.dense = &dense;
   const auto placed = dem::fill_channel_lattice(sys, req, rng);
   s.set("target", key);
@@ -136,7 +142,7 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   const double packing = solid_volume(sys) / dense.channel_volume;
   s.set("packing_fraction", packing);
   s.set("degree_of_fill", static_cast<double>(placed.inserted) / static_cast<double>(dense.sites));
-  settle(sys, ex, c.real("fill.settle_time"), s);
+  settle(sys, ex, fill.settle_time, s);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.set("wall_seconds", wall);
   fmt::print(
@@ -145,7 +151,7 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
       "s; {:.1f} s\n",
       placed.inserted, packing,
       static_cast<double>(placed.inserted) / static_cast<double>(dense.sites),
-      dense.packing_fraction, dense.sites, c.real("fill.settle_time"), wall);
+      dense.packing_fraction, dense.sites, fill.settle_time, wall);
   s.set("about",
         "lattice fill: an FCC lattice of touching pellets clipped to the channel (the densest of "
         "27 offsets is the channel's dense packing), lowest sites first, settled with the screw "

@@ -1,6 +1,7 @@
 // Case -> DEM system.
 #include "app/scene/dem_scene.hpp"
 #include "app/observe/measurements.hpp"
+#include "app/config/case_config.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -16,23 +17,22 @@ namespace fz::coupling {
 
 namespace {
 
-dem::ContactLaw make_law(const Case& c) {
+dem::ContactLaw make_law(const ContactConfig& k) {
   dem::ContactInputs in;
-  in.stiffness = c.real("contact.stiffness");
-  in.restitution = c.real("contact.restitution");
-  in.tangential_ratio = c.real("contact.tangential_stiffness_ratio");
-  in.gamma = c.real("contact.gamma");
-  return dem::find_law(c.text("contact.law"))->make(in);  // the schema admits only table names
+  in.stiffness = k.stiffness;
+  in.restitution = k.restitution;
+  in.tangential_ratio = k.tangential_stiffness_ratio;
+  in.gamma = k.gamma;
+  return dem::find_law(k.law)->make(in);  // the schema admits only table names
 }
 
 // Rolling resistance only where a coefficient is above 0: otherwise the force loop is compiled
 // without it (runs without rolling resistance are unchanged bit for bit).
-dem::RollingModel make_rolling(const Case& c) {
-  if (c.real("contact.rolling_friction") == 0 && c.real("contact.wall_rolling_friction") == 0)
-    return dem::NoRolling{};
+dem::RollingModel make_rolling(const ContactConfig& k) {
+  if (k.rolling_friction == 0 && k.wall_rolling_friction == 0) return dem::NoRolling{};
   dem::RollingInputs in;
-  in.normal_stiffness = c.real("contact.stiffness");  // k1 (Walton-Braun) or k (linear)
-  return dem::find_rolling(c.text("contact.rolling_model"))->make(in);
+  in.normal_stiffness = k.stiffness;  // k1 (Walton-Braun) or k (linear)
+  return dem::find_rolling(k.rolling_model)->make(in);
 }
 
 dem::Wall make_wall(const Case& c, std::size_t k) {
@@ -53,24 +53,72 @@ dem::Wall make_wall(const Case& c, std::size_t k) {
   return w;
 }
 
-dem::InsertRegion make_region(const Case& c) {
-  if (c.text("insert.shape") == "box") return dem::BoxRegion{c.vec3("insert.lo"), c.vec3("insert.hi")};
-  return dem::CylinderRegion{c.vec3("insert.center"), c.real("insert.radius"),
-                             c.real("insert.height")};
+dem::InsertRegion make_region(const InsertConfig& r) {
+  if (r.shape == InsertConfig::Shape::box) return dem::BoxRegion{r.lo, r.hi};
+  return dem::CylinderRegion{r.center, r.radius, r.height};
 }
 
 // Smallest pellet mass the size distribution allows.
-double min_pellet_mass(const Case& c) {
-  const double r = 0.5 * c.real("particles.diameter") * (1 - c.real("particles.diameter_spread"));
-  return c.real("particles.density") * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+double min_pellet_mass(const ParticlesConfig& p) {
+  const double r = 0.5 * p.diameter * (1 - p.diameter_spread);
+  return p.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }
 
 // Smallest pair effective mass the size distribution allows: two of the smallest spheres.
-double min_pair_mass(const Case& c) { return 0.5 * min_pellet_mass(c); }
+double min_pair_mass(const ParticlesConfig& p) { return 0.5 * min_pellet_mass(p); }
 
 }  // namespace
 
-DemScene build_dem_scene(const Case& c) {
+TimeStepInfo dem_time_step(const Case& c) {
+  const CaseConfig k = read_config(c);
+  const ContactConfig& contact = k.contact.value();
+  const RunConfig& run = k.run.value();
+  const dem::ContactLaw law = make_law(contact);
+  const double m_eff = min_pair_mass(k.particles.value());
+  TimeStepInfo ts;
+  ts.contact_time = dem::stiff_contact_time(law, m_eff);
+  ts.stable_limit = dem::stable_time_step(law, m_eff);
+  // The rolling spring must be resolved like the normal one: the faster of the two sets the step.
+  const dem::RollingModel rolling = make_rolling(contact);
+  const double mu_r_max =
+      std::max(contact.rolling_friction, contact.wall_rolling_friction);
+  const double w_roll = dem::rolling_frequency(rolling, mu_r_max, 2 * m_eff);  // 2 m_eff = m
+  if (w_roll * ts.contact_time > std::numbers::pi) {
+    ts.contact_time = std::numbers::pi / w_roll;
+    ts.stable_limit = 2 / w_roll;
+  }
+  ts.dt = run.dt;
+  ts.automatic = ts.dt == 0;
+  if (ts.automatic) ts.dt = run.dt_fraction * ts.contact_time;
+  if (ts.dt > ts.stable_limit && !run.allow_unstable_dt)
+    throw InputError({fmt::format(
+        "{}: run.dt = {:.4g} s is above the stable limit {:.4g} s of the stiffest contact "
+        "(2 sqrt(m_eff/k) with m_eff = {:.4g} kg, contact time {:.4g} s); choose dt <= {:.4g} s "
+        "or set run.allow_unstable_dt = true",
+        c.where(ts.automatic ? "run.dt_fraction" : "run.dt"), ts.dt, ts.stable_limit, m_eff,
+        ts.contact_time, ts.stable_limit)});
+
+  return ts;
+}
+
+// The volume fraction of the insert region that particles.count pellets of particles.diameter
+// ask for; an InputError above the 0.38 random insertion can reach.
+double insert_fraction(const Case& c) {
+  const ParticlesConfig p = read_particles(c);
+  const std::uint64_t count = p.count.value();
+  const double d = p.diameter;
+  const double fraction = static_cast<double>(count) * std::numbers::pi / 6 * d * d * d /
+                          dem::region_volume(make_region(read_insert(c)));
+  if (fraction > 0.38)  // random sequential addition of spheres jams at 0.384 (Feder 1980)
+    throw InputError({fmt::format(
+        "{}: particles.count = {} asks a volume fraction {:.3f} of the insert region, above the "
+        "0.38 random insertion can reach; enlarge the region or lower the count",
+        c.where("particles.count"), count, fraction)});
+  return fraction;
+}
+
+void check_dem_case(const Case& c) {
+
   // [run], [particles], [insert] and [contact] are optional in the schema (a plug-only case has
   // none of them) but a DEM scene needs every one ([insert] is the extruder's feed or channel
   // fill when [screw] is declared).
@@ -87,101 +135,85 @@ DemScene build_dem_scene(const Case& c) {
         "only the [plug*] sections runs with `feedzone plug`)",
         c.file().string(), missing)});
 
-  const dem::ContactLaw law = make_law(c);
-  const double m_eff = min_pair_mass(c);
-  TimeStepInfo ts;
-  ts.contact_time = dem::stiff_contact_time(law, m_eff);
-  ts.stable_limit = dem::stable_time_step(law, m_eff);
-  // The rolling spring must be resolved like the normal one: the faster of the two sets the step.
-  const dem::RollingModel rolling = make_rolling(c);
-  const double mu_r_max =
-      std::max(c.real("contact.rolling_friction"), c.real("contact.wall_rolling_friction"));
-  const double w_roll = dem::rolling_frequency(rolling, mu_r_max, 2 * m_eff);  // 2 m_eff = m
-  if (w_roll * ts.contact_time > std::numbers::pi) {
-    ts.contact_time = std::numbers::pi / w_roll;
-    ts.stable_limit = 2 / w_roll;
-  }
-  ts.dt = c.real("run.dt");
-  ts.automatic = ts.dt == 0;
-  if (ts.automatic) ts.dt = c.real("run.dt_fraction") * ts.contact_time;
-  if (ts.dt > ts.stable_limit && !c.flag("run.allow_unstable_dt"))
-    throw InputError({fmt::format(
-        "{}: run.dt = {:.4g} s is above the stable limit {:.4g} s of the stiffest contact "
-        "(2 sqrt(m_eff/k) with m_eff = {:.4g} kg, contact time {:.4g} s); choose dt <= {:.4g} s "
-        "or set run.allow_unstable_dt = true",
-        c.where(ts.automatic ? "run.dt_fraction" : "run.dt"), ts.dt, ts.stable_limit, m_eff,
-        ts.contact_time, ts.stable_limit)});
-
+  const TimeStepInfo ts = dem_time_step(c);
   // The step count must fit the counters (a 64-bit step number, exact in a double up to 2^53).
   constexpr double kMaxSteps = 1e12;
-  const double n_steps = std::ceil(c.real("run.duration") / ts.dt - 1e-9);
+  const double duration = read_run(c).duration;
+  const double n_steps = std::ceil(duration / ts.dt - 1e-9);
   if (!(n_steps <= kMaxSteps))
     throw InputError({fmt::format(
         "{}: run.duration = {:.6g} s is {:.3g} steps of dt = {:.4g} s; at most {:.0e} steps: "
         "run.duration <= {:.6g} s at this dt",
-        c.where("run.duration"), c.real("run.duration"), n_steps, ts.dt, kMaxSteps,
+        c.where("run.duration"), duration, n_steps, ts.dt, kMaxSteps,
         kMaxSteps * ts.dt)});
 
   // Memory: about 530 B a pellet measured (the pour at 3,000 and 30,000 pellets, dilute), more
   // with contact histories in a dense bed; 1 kB a pellet is the estimate. A count that cannot
   // fit the machine is refused now, not by std::bad_alloc after minutes of insertion.
-  if (c.has("particles.count")) {
+  if (const auto count = read_particles(c).count) {
     constexpr double kBytesPerPellet = 1024;
-    const double need = static_cast<double>(c.integer("particles.count")) * kBytesPerPellet;
+    const double need = static_cast<double>(*count) * kBytesPerPellet;
     const double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
                         static_cast<double>(::sysconf(_SC_PAGE_SIZE));
     if (have > 0 && need > have)
       throw InputError({fmt::format(
           "{}: particles.count = {} needs about {:.3g} GB of memory (about 1 kB a pellet) but "
           "this machine has {:.3g} GB; at most about {:.3g} pellets here",
-          c.where("particles.count"), c.integer("particles.count"), need / 1e9, have / 1e9,
+          c.where("particles.count"), *count, need / 1e9, have / 1e9,
           std::floor(have / kBytesPerPellet))});
   }
 
-  const double d_max = c.real("particles.diameter") * (1 + c.real("particles.diameter_spread"));
+  if (!extruder && c.declared("insert")) (void)insert_fraction(c);
+}
+
+DemScene build_dem_scene(const Case& c) {
+  check_dem_case(c);
+  const bool extruder = c.declared("screw");
+  const bool initial = c.declared("initial");
+  const CaseConfig k = read_config(c);
+  const ParticlesConfig& particles = k.particles.value();
+  const ContactConfig& contact = k.contact.value();
+  const RunConfig& run = k.run.value();
+  const dem::ContactLaw law = make_law(contact);
+  const dem::RollingModel rolling = make_rolling(contact);
+  const TimeStepInfo ts = dem_time_step(c);
+
+  const double d_max = k.largest_diameter();
   dem::SystemSettings s;
   s.dt = ts.dt;
-  s.gravity = c.vec3("run.gravity");
-  s.mu = c.real("contact.friction");
+  s.gravity = run.gravity;
+  s.mu = contact.friction;
   s.rolling = rolling;
-  s.mu_r = c.real("contact.rolling_friction");
-  s.skin = c.real("neighbours.skin") * d_max;
-  s.cell_factor = c.real("neighbours.cell_size_factor");
-  s.max_overlap_fraction = c.real("run.max_overlap_fraction");
-  if (c.declared("periodic")) s.period = c.real("periodic.length");  // over [0, length)
-  DemScene scene{dem::System(law, s), ts, c.text("contact.law"), nullptr};
+  s.mu_r = contact.rolling_friction;
+  s.skin = k.neighbours.skin * d_max;
+  s.cell_factor = k.neighbours.cell_size_factor;
+  s.max_overlap_fraction = run.max_overlap_fraction;
+  if (k.periodic) s.period = k.periodic->length;  // over [0, length)
+  DemScene scene{dem::System(law, s), ts, contact.law, nullptr};
 
   for (std::size_t k = 0; k < c.count("walls"); ++k) scene.system.add_wall(make_wall(c, k));
   if (extruder) {
     build_extruder(c, scene);
     if (initial) {
-      const InitialState st = add_initial_state(c, scene.system, min_pellet_mass(c));
+      const InitialState st = add_initial_state(c, scene.system, min_pellet_mass(particles));
       if (!scene.extruder->feed) scene.extruder->mean_pellet_mass = st.mean_mass;
     }
   }
-  for (auto& w : scene.system.walls_mut()) w.mu_r = c.real("contact.wall_rolling_friction");
+  for (auto& w : scene.system.walls_mut()) w.mu_r = contact.wall_rolling_friction;
   if (extruder) return scene;
-  if (initial) add_initial_state(c, scene.system, min_pellet_mass(c));
+  if (initial) add_initial_state(c, scene.system, min_pellet_mass(particles));
   if (!c.declared("insert")) return scene;
 
   dem::InsertRequest req;
-  req.region = make_region(c);
-  req.count = static_cast<std::uint64_t>(c.integer("particles.count"));
-  req.diameter = c.real("particles.diameter");
-  req.spread = c.real("particles.diameter_spread");
-  req.density = c.real("particles.density");
-  req.velocity = c.vec3("particles.velocity");
-  req.max_attempts = static_cast<std::uint64_t>(c.integer("insert.max_attempts"));
-  const double region_volume = dem::region_volume(req.region);
-  const double d = req.diameter;
-  const double fraction =
-      static_cast<double>(req.count) * std::numbers::pi / 6 * d * d * d / region_volume;
-  if (fraction > 0.38)  // random sequential addition of spheres jams at 0.384 (Feder 1980)
-    throw InputError({fmt::format(
-        "{}: particles.count = {} asks a volume fraction {:.3f} of the insert region, above the "
-        "0.38 random insertion can reach; enlarge the region or lower the count",
-        c.where("particles.count"), req.count, fraction)});
-  dem::Random rng(static_cast<std::uint64_t>(c.integer("run.seed")));
+  req.region = make_region(k.insert.value());
+  req.count = particles.count.value();
+  req.diameter = particles.diameter;
+  req.spread = particles.diameter_spread;
+  req.density = particles.density;
+  req.velocity = particles.velocity;
+  req.max_attempts = k.insert->max_attempts;
+  const double fraction = insert_fraction(c);
+  dem::Random rng(run.seed);
   const auto placed = dem::insert_random(scene.system, req, rng);
   if (placed.inserted < req.count)
     throw InputError({fmt::format(

@@ -30,7 +30,17 @@ struct DemScene {
   std::shared_ptr<Measurements> measurements{};  // the run's observers (set by run_case)
 };
 
-// With [screw] the extruder scene (app/scene/extruder_scene.hpp) instead of [insert].
+// The time step the case asks for (run.dt, or run.dt_fraction of the stiffest contact's
+// duration) and its stable limit; an InputError above the limit (unless run.allow_unstable_dt).
+TimeStepInfo dem_time_step(const Case& c);
+
+// What build_dem_scene refuses from the case alone, without building anything: a missing DEM
+// section, an extruder part without [screw], the time step, the step count, the memory a
+// particles.count needs, and the insert region's volume fraction.
+void check_dem_case(const Case& c);
+
+// With [screw] the extruder scene (app/scene/extruder_scene.hpp) instead of [insert]. Runs
+// check_dem_case first.
 DemScene build_dem_scene(const Case& c);
 
 // n steps: through the extruder's driver when there is one (screw speed, feed, guard, pre-fill;

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "app/scene/dem_scene.hpp"
-#include "app/config/coupling_inputs.hpp"
+#include "app/config/case_config.hpp"
 #include "app/observe/measurements.hpp"
 #include "app/version.hpp"
 #if __has_include("app/output/checkpoint.hpp")
@@ -51,53 +51,64 @@ dem::Wall wall(std::string name, dem::WallShape shape, double mu) {
 }
 }  // namespace
 
+dem::HelicalFlightParams flight_params(const Case& c) {
+  const CaseConfig k = read_config(c);
+  const ScrewConfig& s = k.screw.value();
+  const double L = s.lead;
+  const bool periodic = k.periodic.has_value();
+  const double len = periodic ? k.periodic->length : s.length.value();
+  dem::HelicalFlightParams fp;
+  fp.root_radius = k.root_radius();
+  fp.barrel_radius = k.barrel_radius();
+  fp.tip_clearance = s.tip_clearance;
+  fp.lead = L;
+  fp.thickness = s.flight_thickness;
+  fp.thickness_kind = s.flight_thickness_kind;
+  fp.starts = s.flights;
+  fp.start_angle = s.start_angle;
+  if (periodic) fp.start_angle -= 2 * std::numbers::pi;  // same helix, started one lead back
+  // A periodic section's flights reach one lead beyond each end of the period (as the root).
+  fp.x0 = periodic ? -L : 0.0;
+  fp.x1 = periodic ? len + L : len;
+  fp.distance = s.flight_distance;
+  return fp;
+}
+
 void build_extruder(const Case& c, DemScene& scene) {
   dem::System& sys = scene.system;
   auto ex = std::make_shared<ExtruderScene>();
-  const double Rb = 0.5 * c.real("barrel.diameter");
-  const double Rr = Rb - c.real("screw.channel_depth");
-  const double L = c.real("screw.lead");
+  const CaseConfig k = read_config(c);
+  const ScrewConfig& screw = k.screw.value();
+  const BarrelConfig& barrel_cfg = k.barrel.value();
+  const ParticlesConfig& particles = k.particles.value();
+  const double Rb = k.barrel_radius();
+  const double Rr = k.root_radius();
+  const double L = screw.lead;
   ex->barrel_radius = Rb;
   ex->root_radius = Rr;
   ex->lead = L;
-  ex->periodic = c.declared("periodic");
-  const bool hopper = c.declared("hopper");
+  ex->periodic = k.periodic.has_value();
+  const bool hopper = k.hopper.has_value();
   // Axial range of the screw; a periodic section's flights and root reach one lead beyond each
   // end of the period, so that no end cap lies inside it.
-  const double len = ex->periodic ? c.real("periodic.length") : c.real("screw.length");
+  const double len = ex->periodic ? k.periodic->length : screw.length.value();
   const double x0 = ex->periodic ? -L : 0.0, x1 = ex->periodic ? len + L : len;
 
   dem::BarrelParams bp;
   bp.radius = Rb;
   if (hopper) {
     bp.has_opening = true;
-    bp.opening_x = c.real("hopper.position");
-    bp.opening_length = c.real("hopper.length");
-    bp.opening_width = c.real("hopper.width");
+    bp.opening_x = k.hopper->position;
+    bp.opening_length = k.hopper->length;
+    bp.opening_width = k.hopper->width;
   }
-  const dem::Wall barrel = wall("barrel", dem::Barrel(bp), c.real("barrel.friction"));
+  const dem::Wall barrel = wall("barrel", dem::Barrel(bp), barrel_cfg.friction);
   ex->guarded_walls.push_back(sys.add_wall(barrel));
 
-  const double mu_screw = c.real("screw.friction");
+  const double mu_screw = screw.friction;
   const dem::Wall root = wall("root", dem::ScrewRoot::constant(Rr, x0, x1), mu_screw);
   const std::size_t iroot = sys.add_wall(root);
-  dem::HelicalFlightParams fp;
-  fp.root_radius = Rr;
-  fp.barrel_radius = Rb;
-  fp.tip_clearance = c.real("screw.tip_clearance");
-  fp.lead = L;
-  fp.thickness = c.real("screw.flight_thickness");
-  fp.thickness_kind = c.text("screw.flight_thickness_kind") == "normal"
-                          ? dem::FlightThickness::Normal
-                          : dem::FlightThickness::Axial;
-  fp.starts = static_cast<int>(c.integer("screw.flights"));
-  fp.start_angle = c.real("screw.start_angle");
-  if (ex->periodic) fp.start_angle -= 2 * std::numbers::pi;  // same helix, started one lead back
-  fp.x0 = x0;
-  fp.x1 = x1;
-  fp.distance = c.text("screw.flight_distance") == "exact" ? dem::FlightDistance::Exact
-                                                           : dem::FlightDistance::SeedApproximate;
-  const dem::Wall flights = wall("flights", dem::HelicalFlight(fp), mu_screw);
+  const dem::Wall flights = wall("flights", dem::HelicalFlight(flight_params(c)), mu_screw);
   const std::size_t iflights = sys.add_wall(flights);
   ex->screw_walls = {iroot, iflights};
   ex->guarded_walls.push_back(iroot);
@@ -106,62 +117,61 @@ void build_extruder(const Case& c, DemScene& scene) {
   if (hopper) {
     dem::HopperThroatParams hp;
     hp.barrel_radius = Rb;
-    hp.x = c.real("hopper.position");
-    hp.length = c.real("hopper.length");
-    hp.width = c.real("hopper.width");
-    hp.z_top = Rb + c.real("hopper.height");
-    const dem::Wall throat = wall("hopper", dem::HopperThroat(hp), c.real("hopper.friction"));
+    hp.x = k.hopper->position;
+    hp.length = k.hopper->length;
+    hp.width = k.hopper->width;
+    hp.z_top = Rb + k.hopper->height;
+    const dem::Wall throat = wall("hopper", dem::HopperThroat(hp), k.hopper->friction);
     ex->guarded_walls.push_back(sys.add_wall(throat));
   }
   if (!ex->periodic) {
     sys.add_wall(wall("drive_end_plate", dem::Plane{dem::Vec3::Zero(), dem::Vec3::UnitX()},
-                      c.real("barrel.friction")));
-    ex->open_discharge = c.text("discharge.type") == "open";
+                      barrel_cfg.friction));
+    const DischargeConfig& discharge = k.discharge.value();
+    ex->open_discharge = discharge.type == DischargeConfig::Type::open;
     const dem::Plane end{dem::Vec3(len, 0, 0), -dem::Vec3::UnitX()};
     if (ex->open_discharge)
       sys.add_sink(end);
     else
-      sys.add_wall(wall("end_plate", end, c.real("discharge.plate_friction")));
+      sys.add_wall(wall("end_plate", end, discharge.plate_friction));
   }
 
   // Screw speed.
-  if (c.has("kinematics.rpm")) {
+  const KinematicsConfig& kinematics = k.kinematics.value();
+  if (kinematics.rpm) {
     ex->speed.time = {0.0};
-    ex->speed.rpm = {c.real("kinematics.rpm")};
+    ex->speed.rpm = {*kinematics.rpm};
   } else {
-    ex->speed.time = c.reals("kinematics.rpm_time");
-    ex->speed.rpm = c.reals("kinematics.rpm_value");
+    ex->speed.time = kinematics.rpm_time;
+    ex->speed.rpm = kinematics.rpm_value;
   }
   ex->t_start = sys.time();
   ex->rpm_now = ex->speed.at(0);
   for (auto k : ex->screw_walls) sys.walls_mut()[k].motion.omega = screw_omega(ex->rpm_now);
 
   // Pellets: fed through the hopper, or placed in the channel now.
-  const double d = c.real("particles.diameter"), spread = c.real("particles.diameter_spread");
-  const double rho = c.real("particles.density");
-  const auto seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  const double d = particles.diameter, spread = particles.diameter_spread;
+  const double rho = particles.density;
+  const std::uint64_t seed = k.run.value().seed;
   if (hopper) {
     dem::HopperFeedParams f;
-    const std::string mode = c.text("feed.mode");
-    f.mode = mode == "per_quarter_turn" ? dem::FeedMode::PerQuarterTurn
-             : mode == "mass_rate"      ? dem::FeedMode::MassRate
-                                        : dem::FeedMode::Level;
-    if (f.mode == dem::FeedMode::PerQuarterTurn) f.per_quarter_turn = c.real("feed.per_quarter_turn");
-    if (f.mode == dem::FeedMode::MassRate) f.mass_rate = c.real("feed.mass_rate") / 3600;
-    const double xh = c.real("hopper.position"), hl = 0.5 * c.real("hopper.length");
-    const double hw = 0.5 * c.real("hopper.width");
-    const double top = Rb + (f.mode == dem::FeedMode::Level ? c.real("feed.level")
-                                                             : c.real("hopper.height"));
-    const double layer = c.real("feed.layer_height") * d * (1 + spread);
+    const FeedConfig& feed = k.feed.value();
+    f.mode = feed.mode;
+    if (f.mode == dem::FeedMode::PerQuarterTurn) f.per_quarter_turn = feed.per_quarter_turn.value();
+    if (f.mode == dem::FeedMode::MassRate) f.mass_rate = feed.mass_rate.value() / 3600;
+    const double xh = k.hopper->position, hl = 0.5 * k.hopper->length;
+    const double hw = 0.5 * k.hopper->width;
+    const double top = Rb + (f.mode == dem::FeedMode::Level ? feed.level.value() : k.hopper->height);
+    const double layer = feed.layer_height * d * (1 + spread);
     f.box = dem::BoxRegion{dem::Vec3(xh - hl, -hw, top - layer), dem::Vec3(xh + hl, hw, top)};
-    f.total = static_cast<std::uint64_t>(c.integer("particles.count"));
+    f.total = particles.count.value();
     f.diameter = d;
     f.spread = spread;
     f.density = rho;
-    f.velocity = c.vec3("feed.velocity");
-    f.max_attempts = static_cast<std::uint64_t>(c.integer("feed.max_attempts"));
+    f.velocity = feed.velocity;
+    f.max_attempts = feed.max_attempts;
     ex->feed.emplace(f, seed);
-    ex->feed_interval = static_cast<std::uint64_t>(c.integer("feed.interval_steps"));
+    ex->feed_interval = feed.interval_steps;
     ex->mean_pellet_mass = ex->feed->mean_mass();
   } else if (!c.declared("initial")) {  // an [initial] file: build_dem_scene adds it
     dem::ChannelRegion ch;
@@ -177,26 +187,26 @@ void build_extruder(const Case& c, DemScene& scene) {
 
   // The back pressure at the open discharge: only a case that declares it pays for it (one force
   // field, a pass over the pellets per step).
-  if (c.declared("back_pressure")) {
+  if (k.back_pressure) {
     try {
       ex->back_pressure =
-          std::make_shared<dem::BackPressureZone>(back_pressure_params(c), sys.time());
+          std::make_shared<dem::BackPressureZone>(k.back_pressure_params(), sys.time());
     } catch (const std::invalid_argument& e) {
       throw InputError({fmt::format("{}: [back_pressure]: {}", c.where("back_pressure"), e.what())});
     }
     sys.add_force_field(dem::as_force_field(ex->back_pressure));
   }
 
-  ex->guard = dem::EscapeGuard(ex->guarded_walls, c.real("screw.escape_tolerance"));
-  ex->guard_interval = static_cast<std::uint64_t>(c.integer("screw.guard_interval"));
+  ex->guard = dem::EscapeGuard(ex->guarded_walls, screw.escape_tolerance);
+  ex->guard_interval = static_cast<std::uint64_t>(screw.guard_interval);
 
-  ex->prefill = c.declared("prefill");
+  ex->prefill = k.prefill.has_value();
   if (ex->prefill) {
-    ex->settle_energy =
-        c.real("prefill.settle_kinetic_energy") * ex->mean_pellet_mass * c.vec3("run.gravity").norm() * d;
-    ex->min_settle_time = c.real("prefill.min_settle_time");
-    ex->settle_interval = static_cast<std::uint64_t>(c.integer("prefill.check_interval"));
-    ex->checkpoint_name = c.text("prefill.checkpoint");
+    ex->settle_energy = k.prefill->settle_kinetic_energy * ex->mean_pellet_mass *
+                        k.run.value().gravity.norm() * d;
+    ex->min_settle_time = k.prefill->min_settle_time;
+    ex->settle_interval = k.prefill->check_interval;
+    ex->checkpoint_name = k.prefill->checkpoint;
   }
   scene.extruder = std::move(ex);
 }

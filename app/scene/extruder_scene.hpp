@@ -116,4 +116,8 @@ void build_extruder(const Case& c, DemScene& scene);
 // naming the first such section.
 void refuse_extruder_parts_without_screw(const Case& c);
 
+// The screw's flights as the scene builds them from [screw] and [barrel] (over [0, screw.length],
+// or a periodic section's period with a lead to spare at each end).
+dem::HelicalFlightParams flight_params(const Case& c);
+
 }  // namespace fz::coupling

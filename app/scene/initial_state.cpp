@@ -1,5 +1,6 @@
 // [initial]: reading the pellet file and checking it against the scene (see initial_state.hpp).
 #include "app/scene/initial_state.hpp"
+#include "app/config/case_config.hpp"
 
 #include <fmt/format.h>
 
@@ -13,7 +14,7 @@ namespace fz::coupling {
 namespace fs = std::filesystem;
 
 fs::path initial_file(const Case& c) {
-  const fs::path f = c.text("initial.file");
+  const fs::path f = read_initial(c).file;
   if (f.is_absolute()) return f;
   return c.file().parent_path() / f;
 }
@@ -80,9 +81,10 @@ InitialState add_pellets(dem::System& sys, const PelletTable& t, double tol, dou
 }
 
 InitialState add_initial_state(const Case& c, dem::System& sys, double min_mass) {
-  const auto format = parse_pellet_format(c.text("initial.format"));  // the schema admits two
+  const InitialConfig initial = read_initial(c);
+  const auto format = parse_pellet_format(initial.format);  // the schema admits two
   PelletTable t = read_pellet_file(initial_file(c), *format);
-  return add_pellets(sys, t, c.real("initial.overlap_tolerance"), min_mass,
+  return add_pellets(sys, t, initial.overlap_tolerance, min_mass,
                      fmt::format("initial.file at {}", c.where("initial.file")));
 }
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -77,6 +78,18 @@ SectionSpec back_pressure_section() {
           },
       .checks = {check_back_pressure},
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+BackPressureConfig read_back_pressure(const Case& c) {
+  BackPressureConfig b;
+  b.pressure = c.real("back_pressure.pressure");
+  if (c.has("back_pressure.zone_length")) b.zone_length = c.real("back_pressure.zone_length");
+  b.ramp_time = c.real("back_pressure.ramp_time");
+  b.share = c.text("back_pressure.share") == "equal"
+                ? dem::BackPressureParams::Share::equal
+                : dem::BackPressureParams::Share::projected_area;
+  return b;
 }
 
 }  // namespace fz::coupling

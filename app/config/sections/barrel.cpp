@@ -1,5 +1,7 @@
 // [barrel]: the extruder barrel (the inside of a cylinder about the screw axis, fixed in the lab),
 // part of the extruder scene that [screw] declares.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -18,6 +20,14 @@ SectionSpec barrel_section() {
                "Pellet-barrel Coulomb friction coefficient (seed Table 2: 0.28)."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+BarrelConfig read_barrel(const Case& c) {
+  BarrelConfig b;
+  b.diameter = c.real("barrel.diameter");
+  b.friction = c.real("barrel.friction");
+  return b;
 }
 
 }  // namespace fz::coupling

@@ -1,4 +1,6 @@
 // [contact]: the contact law and its parameters, used for particle-particle and particle-wall.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -40,6 +42,21 @@ SectionSpec contact_section() {
                "hopper, plates, [[walls]]; R_r = R_i)."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+ContactConfig read_contact(const Case& c) {
+  ContactConfig k;
+  k.law = c.text("contact.law");
+  k.stiffness = c.real("contact.stiffness");
+  k.restitution = c.real("contact.restitution");
+  k.tangential_stiffness_ratio = c.real("contact.tangential_stiffness_ratio");
+  k.gamma = c.real("contact.gamma");
+  k.friction = c.real("contact.friction");
+  k.rolling_model = c.text("contact.rolling_model");
+  k.rolling_friction = c.real("contact.rolling_friction");
+  k.wall_rolling_friction = c.real("contact.wall_rolling_friction");
+  return k;
 }
 
 }  // namespace fz::coupling

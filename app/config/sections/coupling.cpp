@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -143,6 +144,34 @@ SectionSpec coupling_section() {
           },
       .checks = {check_coupling},
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+CouplingConfig read_coupling(const Case& c) {
+  CouplingConfig k;
+  k.mode = c.text("coupling.mode") == "two_way" ? FeedSectionSettings::Mode::two_way
+                                                : FeedSectionSettings::Mode::one_way;
+  TransitionCriteria& t = k.criteria;
+  t.min_packing = c.real("coupling.min_packing");
+  t.min_coordination = c.real("coupling.min_coordination");
+  if (c.has("coupling.min_pressure")) t.min_pressure = c.real("coupling.min_pressure");
+  if (c.has("coupling.max_fluctuation")) t.max_fluctuation = c.real("coupling.max_fluctuation");
+  if (c.has("coupling.sustain_length")) t.sustain_length = c.real("coupling.sustain_length");
+  t.windows_required = static_cast<std::size_t>(c.integer("coupling.windows_required"));
+  t.onset = c.text("coupling.onset") == "first" ? TransitionCriteria::Onset::first
+                                                : TransitionCriteria::Onset::persistent;
+  k.windows = c.integer("coupling.windows");
+  k.window_revolutions = c.real("coupling.window_revolutions");
+  if (c.has("coupling.solids_conveying_length"))
+    k.solids_conveying_length = c.real("coupling.solids_conveying_length");
+  k.bulk_density = !c.has("coupling.bulk_density") || c.text("coupling.bulk_density") == "dem"
+                       ? CouplingConfig::BulkDensity::dem
+                       : CouplingConfig::BulkDensity::case_value;
+  k.relaxation = c.real("coupling.relaxation");
+  k.pressure_tolerance = c.real("coupling.pressure_tolerance");
+  k.mass_flow_tolerance = c.real("coupling.mass_flow_tolerance");
+  k.max_iterations = static_cast<int>(c.integer("coupling.max_iterations"));
+  return k;
 }
 
 }  // namespace fz::coupling

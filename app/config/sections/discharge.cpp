@@ -1,5 +1,7 @@
 // [discharge]: what is at the screw's downstream end: an open discharge (pellets past the end of
 // the flights are removed and counted) or a closed end plate.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -20,6 +22,15 @@ SectionSpec discharge_section() {
                Condition{"type", {"closed"}}},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+DischargeConfig read_discharge(const Case& c) {
+  DischargeConfig d;
+  d.type = c.text("discharge.type") == "open" ? DischargeConfig::Type::open
+                                              : DischargeConfig::Type::closed;
+  if (c.has("discharge.plate_friction")) d.plate_friction = c.real("discharge.plate_friction");
+  return d;
 }
 
 }  // namespace fz::coupling

@@ -1,6 +1,8 @@
 // [feed]: how the hopper is fed: pellets inserted at random, non-overlapping positions in a layer
 // at the top of the throat, at a rate per 90 degrees of screw rotation (the seed's form), at a
 // mass rate, or to keep the hopper filled to a level; in batches every interval_steps steps.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -44,6 +46,23 @@ SectionSpec feed_section() {
                "over to the next batch (reported as feed_backlog)."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+FeedConfig read_feed(const Case& c) {
+  FeedConfig f;
+  const std::string& mode = c.text("feed.mode");
+  f.mode = mode == "per_quarter_turn" ? dem::FeedMode::PerQuarterTurn
+           : mode == "mass_rate"      ? dem::FeedMode::MassRate
+                                      : dem::FeedMode::Level;
+  if (c.has("feed.per_quarter_turn")) f.per_quarter_turn = c.real("feed.per_quarter_turn");
+  if (c.has("feed.mass_rate")) f.mass_rate = c.real("feed.mass_rate");
+  if (c.has("feed.level")) f.level = c.real("feed.level");
+  f.layer_height = c.real("feed.layer_height");
+  f.interval_steps = static_cast<std::uint64_t>(c.integer("feed.interval_steps"));
+  f.velocity = c.vec3("feed.velocity");
+  f.max_attempts = static_cast<std::uint64_t>(c.integer("feed.max_attempts"));
+  return f;
 }
 
 }  // namespace fz::coupling

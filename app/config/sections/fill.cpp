@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 #include "app/config/sections/pellet_source.hpp"
 
@@ -83,6 +84,17 @@ SectionSpec fill_section() {
                "Simulated settling under gravity with the screw at rest, before t = 0.", lattice},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+FillConfig read_fill(const Case& c) {
+  FillConfig f;
+  f.method = c.text("fill.method") == "lattice" ? FillConfig::Method::lattice
+                                                : FillConfig::Method::random;
+  if (c.has("fill.degree_of_fill")) f.degree_of_fill = c.real("fill.degree_of_fill");
+  if (c.has("fill.packing_fraction")) f.packing_fraction = c.real("fill.packing_fraction");
+  if (c.has("fill.settle_time")) f.settle_time = c.real("fill.settle_time");
+  return f;
 }
 
 }  // namespace fz::coupling

@@ -1,5 +1,7 @@
 // [hopper]: the vertical rectangular throat above the barrel's feed opening (its four walls, and
 // the rim where they meet the barrel), open at the top where [feed] inserts the pellets.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -24,6 +26,17 @@ SectionSpec hopper_section() {
                "Pellet-hopper wall Coulomb friction coefficient."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+HopperConfig read_hopper(const Case& c) {
+  HopperConfig h;
+  h.position = c.real("hopper.position");
+  h.length = c.real("hopper.length");
+  h.width = c.real("hopper.width");
+  h.height = c.real("hopper.height");
+  h.friction = c.real("hopper.friction");
+  return h;
 }
 
 }  // namespace fz::coupling

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -28,6 +29,15 @@ SectionSpec initial_section() {
                "fraction of the pellet's radius."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+InitialConfig read_initial(const Case& c) {
+  InitialConfig i;
+  i.file = c.text("initial.file");
+  i.format = c.text("initial.format");
+  i.overlap_tolerance = c.real("initial.overlap_tolerance");
+  return i;
 }
 
 }  // namespace fz::coupling

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 #include "app/config/sections/pellet_source.hpp"
 
@@ -48,6 +49,22 @@ SectionSpec insert_section() {
           },
       .checks = {check_box, check_pellet_source},
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+InsertConfig read_insert(const Case& c) {
+  InsertConfig r;
+  r.shape = c.text("insert.shape") == "box" ? InsertConfig::Shape::box : InsertConfig::Shape::cylinder;
+  if (r.shape == InsertConfig::Shape::box) {
+    r.lo = c.vec3("insert.lo");
+    r.hi = c.vec3("insert.hi");
+  } else {
+    r.center = c.vec3("insert.center");
+    r.radius = c.real("insert.radius");
+    r.height = c.real("insert.height");
+  }
+  r.max_attempts = static_cast<std::uint64_t>(c.integer("insert.max_attempts"));
+  return r;
 }
 
 }  // namespace fz::coupling

@@ -1,4 +1,6 @@
 // [kinematics]: the screw speed, constant or piecewise linear in time (start, ramp, stop).
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 #include "app/config/sections/plug_checks.hpp"
 
@@ -38,6 +40,18 @@ SectionSpec kinematics_section() {
           },
       .checks = {check_speed},
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+KinematicsConfig read_kinematics(const Case& c) {
+  KinematicsConfig k;
+  if (c.has("kinematics.rpm")) {
+    k.rpm = c.real("kinematics.rpm");
+  } else {
+    k.rpm_time = c.reals("kinematics.rpm_time");
+    k.rpm_value = c.reals("kinematics.rpm_value");
+  }
+  return k;
 }
 
 }  // namespace fz::coupling

@@ -1,4 +1,6 @@
 // [neighbours]: the cell list and Verlet list parameters of the neighbour search.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -16,6 +18,14 @@ SectionSpec neighbours_section() {
                "Cell edge over (largest diameter + skin)."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+NeighboursConfig read_neighbours(const Case& c) {
+  NeighboursConfig n;
+  n.skin = c.real("neighbours.skin");
+  n.cell_size_factor = c.real("neighbours.cell_size_factor");
+  return n;
 }
 
 }  // namespace fz::coupling

@@ -1,4 +1,6 @@
 // [output]: what a run writes besides summary.json.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -46,6 +48,24 @@ SectionSpec output_section() {
                "results.xmf); 0 = only at the end."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+OutputConfig read_output(const Case& c) {
+  OutputConfig o;
+  o.summary_only = c.flag("output.summary_only");
+  o.checkpoint_interval = c.real("output.checkpoint_interval");
+  o.plots = c.flag("output.plots");
+  o.observe_every_deg = c.real("output.observe_every_deg");
+  o.observe_interval_s = c.real("output.observe_interval_s");
+  o.flow_section_LD = c.real("output.flow_section_LD");
+  o.average_start_fraction = c.real("output.average_start_fraction");
+  o.steady_tolerance = c.real("output.steady_tolerance");
+  o.profile_bin_rad = c.real("output.profile_bin_rad");
+  o.across_LD = c.real("output.across_LD");
+  o.across_bins = c.integer("output.across_bins");
+  o.snapshot_every_turns = c.real("output.snapshot_every_turns");
+  return o;
 }
 
 }  // namespace fz::coupling

@@ -1,4 +1,6 @@
 // [particles]: how many pellets, their size distribution, density and initial velocity.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -26,6 +28,17 @@ SectionSpec particles_section() {
                "Initial velocity of every inserted particle."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+ParticlesConfig read_particles(const Case& c) {
+  ParticlesConfig p;
+  if (c.has("particles.count")) p.count = static_cast<std::uint64_t>(c.integer("particles.count"));
+  p.diameter = c.real("particles.diameter");
+  p.diameter_spread = c.real("particles.diameter_spread");
+  p.density = c.real("particles.density");
+  p.velocity = c.vec3("particles.velocity");
+  return p;
 }
 
 }  // namespace fz::coupling

@@ -1,6 +1,8 @@
 // [periodic]: the screw as a periodic section along its axis (a whole number of leads), the
 // alternative to a hopper and a discharge: a filled channel conveys in steady state, and pellets
 // crossing the period end are counted as throughput.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -18,6 +20,13 @@ SectionSpec periodic_section() {
                "Period: a whole number of leads (screw.lead times an integer)."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+PeriodicConfig read_periodic(const Case& c) {
+  PeriodicConfig p;
+  p.length = c.real("periodic.length");
+  return p;
 }
 
 }  // namespace fz::coupling

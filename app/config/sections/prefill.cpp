@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -56,6 +57,16 @@ SectionSpec prefill_section() {
           },
       .checks = {check_checkpoint_name},
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+PrefillConfig read_prefill(const Case& c) {
+  PrefillConfig p;
+  p.settle_kinetic_energy = c.real("prefill.settle_kinetic_energy");
+  p.min_settle_time = c.real("prefill.min_settle_time");
+  p.check_interval = static_cast<std::uint64_t>(c.integer("prefill.check_interval"));
+  p.checkpoint = c.text("prefill.checkpoint");
+  return p;
 }
 
 }  // namespace fz::coupling

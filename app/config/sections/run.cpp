@@ -1,4 +1,6 @@
 // [run]: how long to simulate, the time step, the random seed, gravity and progress reporting.
+#include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -35,6 +37,20 @@ SectionSpec run_section() {
                "for the load or the step too large for the impact speed)."},
           },
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+RunConfig read_run(const Case& c) {
+  RunConfig r;
+  r.duration = c.real("run.duration");
+  r.dt = c.real("run.dt");
+  r.dt_fraction = c.real("run.dt_fraction");
+  r.allow_unstable_dt = c.flag("run.allow_unstable_dt");
+  r.seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  r.gravity = c.vec3("run.gravity");
+  r.progress_interval = c.real("run.progress_interval");
+  r.max_overlap_fraction = c.real("run.max_overlap_fraction");
+  return r;
 }
 
 }  // namespace fz::coupling

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 #include "app/config/sections/pellet_source.hpp"
 
@@ -206,6 +207,28 @@ SectionSpec screw_section() {
           },
       .checks = {check_screw, check_pellet_source},
   };
+}
+
+// The section as the application reads it (app/config/case_config.hpp).
+ScrewConfig read_screw(const Case& c) {
+  ScrewConfig s;
+  s.channel_depth = c.real("screw.channel_depth");
+  s.lead = c.real("screw.lead");
+  s.flight_thickness = c.real("screw.flight_thickness");
+  s.flight_thickness_kind = c.text("screw.flight_thickness_kind") == "normal"
+                                ? dem::FlightThickness::Normal
+                                : dem::FlightThickness::Axial;
+  s.flights = static_cast<int>(c.integer("screw.flights"));
+  if (c.has("screw.length")) s.length = c.real("screw.length");
+  s.tip_clearance = c.real("screw.tip_clearance");
+  s.start_angle = c.real("screw.start_angle");
+  s.friction = c.real("screw.friction");
+  s.flight_distance = c.text("screw.flight_distance") == "exact"
+                          ? dem::FlightDistance::Exact
+                          : dem::FlightDistance::SeedApproximate;
+  s.guard_interval = c.integer("screw.guard_interval");
+  s.escape_tolerance = c.real("screw.escape_tolerance");
+  return s;
 }
 
 }  // namespace fz::coupling
