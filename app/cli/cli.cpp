@@ -11,6 +11,7 @@
 
 #include "app/cli/command.hpp"
 #include "app/config/case.hpp"
+#include "app/run/exit_codes.hpp"
 #include "app/version.hpp"
 
 namespace fz::coupling {
@@ -25,18 +26,6 @@ std::span<const Command> commands() {
       plug_command_row(),  bench_command_row(),
   };
   return table;
-}
-
-void print_error_lines(const std::string& text) {
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto end = text.find('\n', start);
-    const std::string line =
-        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    if (!line.empty()) std::cerr << "feedzone: error: " << line << "\n";
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
 }
 
 }  // namespace
@@ -65,7 +54,7 @@ int run_cli(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     print_error_lines(e.what());
     std::cerr << "run 'feedzone --help' for usage\n";
-    return 2;
+    return kExitBadInput;
   }
 
   try {
@@ -74,13 +63,9 @@ int run_cli(int argc, char** argv) {
         args.rest = sub->remaining();
         return cmd->run(args);
       }
-    return 2;
-  } catch (const InputError& e) {
-    for (const auto& line : e.errors()) print_error_lines(line);
-    return 2;
-  } catch (const std::exception& e) {
-    print_error_lines(e.what());
-    return 1;
+    return kExitBadInput;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 

@@ -1,5 +1,6 @@
-// `feedzone plot` (see plot_command.hpp): finds the plot script and the interpreter, runs the one
-// on the other through popen, and reads back the "figure: PATH" lines the script prints.
+// `feedzone plot` (see figures.hpp): finds the plot script and the interpreter, runs the one on
+// the other through popen, and reads back the "figure: PATH" lines the script prints; and the
+// launcher every Python script of feedzone runs through.
 #include "app/output/figures.hpp"
 
 #include <fmt/format.h>
@@ -68,6 +69,14 @@ std::string plot_python() {
   return env && *env ? std::string(env) : std::string("/usr/bin/python3");
 }
 
+std::string python_command(const fs::path& script, const std::vector<std::string>& args) {
+  // Appended word by word (GCC 12's -Wrestrict misreads `" " + std::string` here).
+  std::string cmd = quote(plot_python());
+  cmd.append(" ").append(quote(script.string()));
+  for (const auto& a : args) cmd.append(" ").append(quote(a));
+  return cmd;
+}
+
 fs::path plot_script() {
   std::vector<fs::path> tried;
   if (*FZ_SOURCE_DIR) tried.push_back(fs::path(FZ_SOURCE_DIR) / "scripts" / "plot_results.py");
@@ -109,8 +118,7 @@ std::vector<fs::path> make_plots(const fs::path& dir) {
   check_plot_python(python);
   const fs::path script = plot_script();
   std::vector<fs::path> figures;
-  const std::string cmd =
-      quote(python) + " " + quote(script.string()) + " " + quote(dir.string()) + " 2>&1";
+  const std::string cmd = python_command(script, {dir.string()}) + " 2>&1";
   std::vector<std::string> said;
   const int rc = run_lines(cmd, [&](const std::string& line) {
     static constexpr std::string_view tag = "figure: ";

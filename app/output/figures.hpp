@@ -11,6 +11,11 @@ namespace fz::coupling {
 // The interpreter the plots run with: $FEEDZONE_PYTHON, else /usr/bin/python3.
 std::string plot_python();
 
+// The one launcher of feedzone's Python scripts: the shell command that runs `script` with
+// plot_python() on `args`, every word quoted for the shell (append redirections to it).
+std::string python_command(const std::filesystem::path& script,
+                           const std::vector<std::string>& args);
+
 // scripts/plot_results.py of the source tree this program was built from (or beside the
 // executable's folder). Throws std::runtime_error saying where it looked.
 std::filesystem::path plot_script();

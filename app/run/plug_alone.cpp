@@ -16,6 +16,8 @@
 #include <optional>
 
 #include "app/config/case.hpp"
+#include "app/output/figures.hpp"
+#include "app/run/exit_codes.hpp"
 #include "app/output/output_dir.hpp"
 #include "app/output/summary.hpp"
 #include "app/version.hpp"
@@ -164,12 +166,12 @@ void plot(const std::filesystem::path& h5, const std::filesystem::path& png) {
         << "warning: scripts/plot_plug.py not found (set FEEDZONE_SCRIPT_DIR); no plot written\n";
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + h5.string() + "' '" +
-                          png.string() + "' > /dev/null 2>&1";
+  const std::string cmd = python_command(script, {h5.string(), png.string()}) + " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     std::cerr << "warning: plotting failed (" << cmd << " returned " << rc
-              << "); needs /usr/bin/python3 with python3-matplotlib and python3-h5py\n";
+              << "); needs " << plot_python()
+              << " with python3-matplotlib and python3-h5py (FEEDZONE_PYTHON names another)\n";
   }
 }
 
@@ -292,19 +294,11 @@ int run_plug_command(const std::filesystem::path& case_file, const std::filesyst
                      bool force, const std::vector<std::string>& overrides) {
   try {
     return run(case_file, out_dir, force, overrides);
-  } catch (const fz::coupling::InputError& e) {
-    for (const std::string& line : e.errors()) std::cerr << "feedzone: error: " << line << "\n";
-    return 2;
   } catch (const fz::plug::InputError& e) {  // not expected: plug_case_from and run convert them
-    std::cerr << "feedzone: error: " << case_file.string() << ": " << e.what() << "\n";
-    return 2;
-  } catch (const fz::plug::SolverError& e) {
-    std::cerr << "feedzone: error: " << e.what() << " (flag " << e.flag()
-              << ", l = " << e.position() << " m)\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "feedzone: error: " << e.what() << "\n";
-    return 1;
+    return report_failure(std::make_exception_ptr(
+        InputError({fmt::format("{}: {}", case_file.string(), e.what())})));
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }
 

@@ -18,7 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
+#include "app/run/check_config.hpp"
 #include "app/scene/dem_scene.hpp"
 #include "app/output/hdf5_handle.hpp"
 #include "app/output/figures.hpp"
@@ -399,19 +401,23 @@ StudyPlan plan_study(const StudyOptions& opt) {
     const std::string label = fmt::format("--knob {}={}", r.knob, r.value);
     try {
       const Case c = Case::load(opt.case_file, r.overrides);
-      if ((r.knob == "turns" || r.knob == "screw.length") && c.has("screw.length")) {
-        const double length = c.real("screw.length"), d = c.real("barrel.diameter");
-        for (const char* key : {"output.flow_section_LD", "output.across_LD"})
-          if (c.has(key) && c.real(key) * d >= length)
+      const CaseConfig k = read_config(c);
+      if ((r.knob == "turns" || r.knob == "screw.length") && k.screw && k.screw->length) {
+        const double length = *k.screw->length, d = k.barrel.value().diameter;
+        const std::pair<const char*, double> sections[] = {
+            {"output.flow_section_LD", k.output.flow_section_LD},
+            {"output.across_LD", k.output.across_LD}};
+        for (const auto& [key, value] : sections)
+          if (value * d >= length)
             throw InputError({fmt::format(
                 "{} = {} (x = {:.4g} m) lies past the screw end (screw.length = {:.4g} m): the "
                 "measuring sections must stay inside the modelled turns",
-                key, c.real(key), c.real(key) * d, length)});
+                key, value, value * d, length)});
       }
       const std::string key = fmt::format("{}/{}", c.hash(), r.threads);
       auto [it, fresh] = job_of_key.emplace(key, plan.jobs.size());
       if (fresh) {
-        if (opt.check_setup) (void)build_dem_scene(c);  // InputError: e.g. dt above the limit
+        if (opt.check_setup) check_config(c, opt.from);  // InputError: e.g. dt above the limit
         plan.jobs.push_back({r.folder, label, r.overrides, r.threads});
       }
       plan.job_of_run.push_back(it->second);
@@ -659,12 +665,6 @@ double cpu_clock() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // scripts/study_report.py DIR: draws DIR/pareto.png from DIR/study.json.
 void draw_pareto(const fs::path& dir) {
   const std::string python = plot_python();
@@ -673,8 +673,7 @@ void draw_pareto(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_regular_file(script, ec))
     throw std::runtime_error(fmt::format("cannot find {}", script.string()));
-  const std::string cmd =
-      shell_quote(python) + " " + shell_quote(script.string()) + " " + shell_quote(dir.string());
+  const std::string cmd = python_command(script, {dir.string()});
   const int status = std::system(cmd.c_str());
   if (status != 0)
     throw std::runtime_error(fmt::format("{} failed (status {})", script.string(), status));
