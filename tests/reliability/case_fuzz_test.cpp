@@ -140,7 +140,10 @@ Mutant mutate(const std::vector<Base>& b, const std::vector<const KeySpec*>& key
     }
     m.text = test::join(lines);
   } else if (kind == 8) {  // an extra key in a section, or an unknown section
-    m.text += rng() % 2 ? "[" + k.section() + "]\nbogus_key = 1\n" : "[bogus_section]\nx = 1\n";
+    // Built by appending: GCC 12's -Wrestrict misreads `"[" + std::string` (a false positive of
+    // the inlined insert at position 0), and CI builds with warnings as errors.
+    m.text += rng() % 2 ? std::string("[").append(k.section()).append("]\nbogus_key = 1\n")
+                        : std::string("[bogus_section]\nx = 1\n");
   } else {  // a key set twice in the file (a TOML error) or an empty value
     m.text += rng() % 2 ? "[run]\nduration = 1.0\n" : "[run]\nseed =\n";
   }

@@ -358,16 +358,12 @@ TEST(PlugCommand, PlugAndDemCasesBothValidateAgainstTheOneSchema) {
 }
 
 TEST(PlugCommand, FeedzoneCheckAcceptsThePlugCase) {
-  const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
-  ASSERT_TRUE(fs::exists(exe)) << exe << " missing: the test target depends on feedzone";
   TempDir tmp;
-  const fs::path out = tmp.path() / "stdout", err = tmp.path() / "stderr";
-  const std::string cmd = "'" + exe.string() + "' check '" + seed_case.string() + "' >'" +
-                          out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(err);
-  EXPECT_EQ(slurp(out), "ok " + Case::load(seed_case).hash() + "\n");
+  // The arguments by appending (GCC 12's -Wrestrict misreads `"..." + std::string` here).
+  const auto r =
+      test::run_feedzone(tmp, std::string("check '").append(seed_case.string()).append("'"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "ok " + Case::load(seed_case).hash() + "\n");
 }
 
 }  // namespace
