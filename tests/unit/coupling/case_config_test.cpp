@@ -22,7 +22,8 @@ std::string seed_screw_case(const std::string& extra) {
              "[run]\nduration = 0.1\ndt = 1e-5\nseed = 7\n"
              "[particles]\ncount = 100\ndiameter = 0.003\ndiameter_spread = 0.1\n"
              "density = 945\n"
-             "[contact]\nstiffness = 375\nrestitution = 0.5\n") +
+             "[contact]\nstiffness = 375\nrestitution = 0.5\n"
+             "[kinematics]\nrpm = 100.0\n") +
          test::seed_channel_coupled(0.1524, 2000.0, 1.0e5) + extra;
 }
 
@@ -32,12 +33,16 @@ TEST(CaseConfig, SectionsAsGiven) {
                                                                 "onset = \"first\"\n")));
   const CaseConfig k = read_config(c);
   ASSERT_TRUE(k.run && k.particles && k.contact && k.barrel && k.screw && k.back_pressure &&
-              k.coupling);
+              k.coupling && k.kinematics && k.discharge);
   EXPECT_EQ(k.run->dt, 1e-5);
   EXPECT_EQ(k.run->seed, 7u);
   EXPECT_EQ(k.run->gravity.z(), -9.81);  // the default
   EXPECT_EQ(k.particles->count, std::optional<std::uint64_t>(100));
   EXPECT_EQ(k.contact->law, "walton_braun");
+  EXPECT_EQ(k.kinematics->rpm, std::optional<double>(100.0));
+  EXPECT_TRUE(k.kinematics->rpm_time.empty());
+  EXPECT_EQ(k.discharge->type, DischargeConfig::Type::open);
+  EXPECT_EQ(k.output.flow_section_LD, 4.5);  // the default
   EXPECT_EQ(k.screw->flight_thickness_kind, dem::FlightThickness::Normal);
   EXPECT_EQ(k.screw->flight_distance, dem::FlightDistance::Exact);
   EXPECT_EQ(k.screw->length, std::optional<double>(0.1524));
