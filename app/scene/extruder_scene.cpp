@@ -12,10 +12,7 @@
 #include "app/config/case_config.hpp"
 #include "app/observe/measurements.hpp"
 #include "app/version.hpp"
-#if __has_include("app/output/checkpoint.hpp")
 #include "app/output/checkpoint.hpp"
-#define FZ_EXTRUDER_HAS_CHECKPOINT 1
-#endif
 #include "app/scene/channel_fill_scene.hpp"
 
 namespace fz::coupling {
@@ -354,25 +351,6 @@ std::string ExtruderScene::escape_report() const {
   return out;
 }
 
-namespace {
-
-#ifdef FZ_EXTRUDER_HAS_CHECKPOINT
-// The pre-fill checkpoint through the checkpoint module, if its write_checkpoint takes (file,
-// SystemState, CheckpointMeta); false (nothing written) otherwise.
-template <class Meta>
-bool try_write_checkpoint(const std::filesystem::path& file, const dem::SystemState& state,
-                          const Meta& meta) {
-  if constexpr (requires { write_checkpoint(file, state, meta); }) {
-    write_checkpoint(file, state, meta);
-    return true;
-  } else {
-    return false;
-  }
-}
-#endif
-
-}  // namespace
-
 void ExtruderScene::finish(const Case& c, const dem::System& sys, const std::string& law,
                            Summary& s, const std::filesystem::path& folder) const {
   summarise(sys, s);
@@ -380,8 +358,6 @@ void ExtruderScene::finish(const Case& c, const dem::System& sys, const std::str
   write_vtk_scene(folder, sys);
   s.set("paraview", "walls.vtk pellets.vtk");
   if (!prefill || !settled) return;
-  bool written = false;
-#ifdef FZ_EXTRUDER_HAS_CHECKPOINT
   CheckpointMeta meta;
   meta.feedzone_version = fz::version;
   meta.case_path = c.file().string();
@@ -396,14 +372,8 @@ void ExtruderScene::finish(const Case& c, const dem::System& sys, const std::str
   meta.reals["screw_turned_rad"] = turned;
   meta.reals["screw_stopped_at_s"] = stop_time;
   meta.strings["written_by"] = "prefill";
-  written = try_write_checkpoint(folder / checkpoint_name, sys.save_state(), meta);
-#else
-  (void)c;
-  (void)law;
-  (void)folder;
-#endif
-  s.set("prefill_checkpoint", written ? checkpoint_name
-                                      : std::string("skipped: no checkpoint writer in this build"));
+  write_checkpoint(folder / checkpoint_name, sys.save_state(), meta);
+  s.set("prefill_checkpoint", checkpoint_name);
 }
 
 int ExtruderScene::exit_code() const {
