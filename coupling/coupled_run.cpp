@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include "coupling/plug_command.hpp"
+#include "coupling/reference_packing_case.hpp"
 
 namespace fz::coupling {
 
@@ -226,6 +227,8 @@ void report_coupling(const Case& c, const CouplingSetup& k, const std::vector<De
   o.set("converged", converged);
   if (!error.empty()) o.set("error", error);
   o.set("transition", transition_summary(t));
+  o.set("criteria", criteria_summary(k.criteria, c));
+  if (k.reference) o.set("reference_packing", reference_packing_summary(*k.reference, c));
   Summary iface;
   // The hand-off's own JSON form (interface_from_json reads it back exactly).
   const nlohmann::ordered_json ij =

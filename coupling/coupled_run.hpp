@@ -16,6 +16,7 @@
 #include "coupling/measurements.hpp"
 #include "coupling/output/results_file.hpp"
 #include "coupling/output/summary.hpp"
+#include "coupling/reference_packing_case.hpp"
 #include "coupling/transition/transition_detector.hpp"
 
 namespace fz::coupling {
@@ -31,6 +32,9 @@ struct CouplingSetup {
   double dem_end = 0;     // screw.length [m]: the DEM's downstream boundary
   double pellet_density = 0;
   double revolutions = 0;  // of one further DEM run in two-way mode: windows x window_revolutions
+  // The channel criteria's reference packing (coupling/reference_packing_case.hpp), once
+  // resolved (run_case, before the DEM runs); criteria.reference_packing holds its value.
+  std::optional<ReferenceChoice> reference;
 };
 
 CouplingSetup coupling_setup(const Case& c);

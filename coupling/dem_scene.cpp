@@ -14,8 +14,6 @@
 
 namespace fz::coupling {
 
-namespace {
-
 dem::ContactLaw make_law(const Case& c) {
   dem::ContactInputs in;
   in.stiffness = c.real("contact.stiffness");
@@ -24,6 +22,8 @@ dem::ContactLaw make_law(const Case& c) {
   in.gamma = c.real("contact.gamma");
   return dem::find_law(c.text("contact.law"))->make(in);  // the schema admits only table names
 }
+
+namespace {
 
 // Rolling resistance only where a coefficient is above 0: otherwise the force loop is compiled
 // without it (runs without rolling resistance are unchanged bit for bit).

@@ -30,6 +30,9 @@ struct DemScene {
   std::shared_ptr<Measurements> measurements{};  // the run's observers (set by run_case)
 };
 
+// The case's contact law ([contact]).
+dem::ContactLaw make_law(const Case& c);
+
 // With [screw] the extruder scene (coupling/extruder_scene.hpp) instead of [insert].
 DemScene build_dem_scene(const Case& c);
 

@@ -216,6 +216,16 @@ TransitionCriteria transition_criteria(const Case& c) {
   t.windows_required = static_cast<std::size_t>(c.integer("coupling.windows_required"));
   t.onset = c.text("coupling.onset") == "first" ? TransitionCriteria::Onset::first
                                                 : TransitionCriteria::Onset::persistent;
+  // The channel criteria (docs/coupling.md §1.1); the reference packing and the default stress
+  // threshold come from the compression (coupling/reference_packing_case.hpp).
+  if (c.text("coupling.criteria") == "channel") {
+    t.backbone = true;
+    t.min_fill_fraction = c.real("coupling.min_fill_fraction");
+    t.stress_rises = c.flag("coupling.stress_rises");
+    if (c.has("coupling.reference_packing"))
+      t.reference_packing = c.real("coupling.reference_packing");
+    if (c.has("coupling.min_axial_stress")) t.min_axial_stress = c.real("coupling.min_axial_stress");
+  }
   return t;
 }
 

@@ -15,6 +15,7 @@
 #include "coupling/extruder_scene.hpp"
 #include "coupling/output/snapshots.hpp"
 #include "coupling/output/xdmf.hpp"
+#include "dem/observers/backbone_coordination.hpp"
 #include "dem/observers/contact_fields.hpp"
 
 namespace fz::coupling {
@@ -150,6 +151,14 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   fields.scalar_names = {"coordination"};
   fields.scalar_units = {"1"};
   fields.love_weber = true;
+  // A coupled run also keeps the load-bearing network (dem/observers/backbone_coordination.hpp):
+  // the backbone's share of the bin's pellet volume, and that share times the backbone
+  // coordination, whose ratio is the bin's backbone coordination (rattlers left out).
+  backbone_ = c.declared("coupling");
+  if (backbone_) {
+    fields.scalar_names.insert(fields.scalar_names.end(), {"backbone", "backbone_contacts"});
+    fields.scalar_units.insert(fields.scalar_units.end(), {"1", "1"});
+  }
   dem::AlongChannelBins along;
   along.ds = c.real("output.profile_bin_rad");
   along_.emplace(*frame_, along, fields);
@@ -295,8 +304,17 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
   put("drive_power_W", power);
   put("barrel_load_N", barrel_wall_ ? sys.walls()[*barrel_wall_].reaction_force.norm() : 0.0);
 
-  std::vector<double> z;
+  std::vector<double> z, in_backbone, backbone_z;
   std::vector<dem::Mat3> lw;
+  if (backbone_) {
+    in_backbone.assign(n, 0.0);
+    backbone_z.assign(n, 0.0);
+    if (have_contacts) {
+      const auto b = dem::backbone_coordination(n, rec, 2);
+      for (std::size_t i = 0; i < n; ++i)
+        if (b.in_backbone[i]) in_backbone[i] = 1, backbone_z[i] = b.contacts[i];
+    }
+  }
   if (have_contacts) {
     const auto c = dem::coordination(n, rec);
     z.resize(n);
@@ -325,8 +343,10 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
       angle = sys.walls()[screw_walls_.front()].motion.angle;
       omega = sys.walls()[screw_walls_.front()].motion.omega;
     }
-    const std::span<const double> zspan(z);
-    const std::span<const double> scalars[] = {zspan};
+    const std::span<const double> scalars_all[] = {std::span<const double>(z),
+                                                   std::span<const double>(in_backbone),
+                                                   std::span<const double>(backbone_z)};
+    const std::span<const std::span<const double>> scalars(scalars_all, backbone_ ? 3 : 1);
     dem::ObservedParticles obs;
     obs.x = p.x;
     obs.v = p.v;
@@ -432,6 +452,29 @@ std::vector<Table> Measurements::tables() const {
   return out;
 }
 
+namespace {
+
+// Per bin: the backbone coordination, (volume share x backbone contacts) / (volume share); NaN
+// where the bin holds no backbone pellet.
+std::vector<double> backbone_ratio(const dem::ProfileData& d) {
+  const auto& b = d.column("backbone").values;
+  const auto& bz = d.column("backbone_contacts").values;
+  std::vector<double> z(b.size());
+  for (std::size_t k = 0; k < b.size(); ++k)
+    z[k] = b[k] > 0 ? bz[k] / b[k] : std::numeric_limits<double>::quiet_NaN();
+  return z;
+}
+
+// Per bin: -sigma_xx, compression positive [Pa].
+std::vector<double> axial_stress_of(const dem::ProfileData& d) {
+  const auto& st = d.column("stress").values;
+  std::vector<double> sxx(d.bins);
+  for (std::size_t k = 0; k < d.bins; ++k) sxx[k] = -st[9 * k];
+  return sxx;
+}
+
+}  // namespace
+
 std::vector<AxialProfile> Measurements::axial_profiles() const {
   std::vector<AxialProfile> out;
   for (const auto& w : windows_) {
@@ -444,6 +487,8 @@ std::vector<AxialProfile> Measurements::axial_profiles() const {
     a.packing = d.column("packing_fraction").values;
     a.coordination = d.column("coordination").values;
     a.pressure = d.column("pressure").values;
+    if (backbone_) a.backbone_coordination = backbone_ratio(d);
+    a.axial_stress = axial_stress_of(d);
     const auto& v = d.column("v_screw_down").values;
     const auto& rms = d.column("v_screw_down_rms").values;
     a.fluctuation.resize(v.size());
@@ -549,6 +594,42 @@ Table Measurements::window_mean_table() const {
                                    pk, {xc.size(), ds.size()}));
   t.columns.push_back(Column::real("coordination_by_window", "1",
                                    "coordination per window (columns: windows, oldest first)", z,
+                                   {xc.size(), ds.size()}));
+  // The channel criteria's profiles (docs/coupling.md §1.1): backbone coordination and axial
+  // stress, window means and per window.
+  std::vector<double> zb, sw;
+  std::vector<std::vector<double>> zbw, sxw;
+  for (const auto& d : ds) {
+    if (backbone_) zbw.push_back(backbone_ratio(d));
+    sxw.push_back(axial_stress_of(d));
+  }
+  auto mean_of = [&](const std::vector<std::vector<double>>& per) {
+    std::vector<double> m(xc.size(), std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = 0; k < xc.size(); ++k) {
+      double sum = 0;
+      std::size_t n = 0;
+      for (const auto& w : per)
+        if (std::isfinite(w[k])) sum += w[k], ++n;
+      if (n) m[k] = sum / static_cast<double>(n);
+    }
+    return m;
+  };
+  for (std::size_t k = 0; k < xc.size(); ++k)
+    for (std::size_t w = 0; w < ds.size(); ++w) {
+      if (backbone_) zb.push_back(zbw[w][k]);
+      sw.push_back(sxw[w][k]);
+    }
+  if (backbone_) {
+    t.columns.push_back(Column::real("backbone_coordination", "1",
+                                     "contacts per load-bearing pellet (pellets and walls, "
+                                     "rattlers with < 2 contacts left out), mean over the windows",
+                                     mean_of(zbw)));
+    t.columns.push_back(Column::real("backbone_coordination_by_window", "1",
+                                     "backbone coordination per window (columns: windows)", zb,
+                                     {xc.size(), ds.size()}));
+  }
+  t.columns.push_back(Column::real("axial_stress_by_window", "Pa",
+                                   "-sigma_xx per window (columns: windows)", sw,
                                    {xc.size(), ds.size()}));
   t.text["about"] = "the transition windows the detector read: along-channel bins of "
                     "output.profile_bin_rad, the last coupling.windows windows of "

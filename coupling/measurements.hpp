@@ -169,6 +169,7 @@ class Measurements {
   std::vector<TransitionWindow> windows_;         // complete, oldest first
   std::optional<TransitionWindow> window_now_;    // being filled
   std::vector<Table> extra_tables_;
+  bool backbone_ = false;  // [coupling]: the profiles keep the backbone coordination
 };
 
 }  // namespace fz::coupling

@@ -145,6 +145,8 @@ int run_case(const Case& c, const RunOptions& opt) {
   const bool coupled = c.declared("coupling");
   std::optional<CouplingSetup> coupling;
   if (coupled) coupling = coupling_setup(c);  // InputError here too
+  // The channel criteria's reference packing: given, cached, or measured now (seconds).
+  if (coupled) coupling->reference = resolve_reference_packing(c, coupling->criteria);
   const double duration = c.real("run.duration");
   // --from / --resume: the saved state replaces the scene's (InputError here when it does not fit).
   const RunSpan span = start_run(

@@ -13,6 +13,7 @@
 #include "coupling/coupled_run.hpp"
 #include "coupling/output/checkpoint.hpp"
 #include "coupling/output/hdf5_handle.hpp"
+#include "coupling/reference_packing_case.hpp"
 
 namespace fz::coupling {
 
@@ -59,6 +60,11 @@ std::vector<AxialProfile> saved_windows(const fs::path& dir) {
   if (x.empty() || w.size() != x.size() || dp.size() != 2 || dp != dz || dp[0] != x.size())
     throw refuse("no coupling/dem_profile with per-window packing and coordination");
   const std::size_t n = x.size(), nw = dp[1];
+  // The channel criteria's profiles (runs since they were kept; older runs have none).
+  std::vector<hsize_t> db, ds;
+  const auto zb = read_reals(file.get(), "coupling/dem_profile/backbone_coordination_by_window", db);
+  const auto sx = read_reals(file.get(), "coupling/dem_profile/axial_stress_by_window", ds);
+  const bool has_zb = db == dp, has_sx = ds == dp;
   std::vector<AxialProfile> out(nw);
   for (std::size_t k = 0; k < nw; ++k) {
     AxialProfile& a = out[k];
@@ -70,9 +76,22 @@ std::vector<AxialProfile> saved_windows(const fs::path& dir) {
     for (std::size_t i = 0; i < n; ++i) {
       a.packing[i] = p[i * nw + k];
       a.coordination[i] = z[i * nw + k];
+      if (has_zb) a.backbone_coordination.push_back(zb[i * nw + k]);
+      if (has_sx) a.axial_stress.push_back(sx[i * nw + k]);
     }
   }
   return out;
+}
+
+// The reference packing a run reported and its key (summary.json coupling.reference_packing).
+std::optional<std::pair<double, std::string>> stored_reference(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("coupling") || !j["coupling"].contains("reference_packing"))
+    return std::nullopt;
+  const auto& r = j["coupling"]["reference_packing"];
+  if (!r.contains("packing") || !r["packing"].is_number() || !r.contains("key")) return std::nullopt;
+  return std::make_pair(r["packing"].get<double>(), r["key"].get<std::string>());
 }
 
 // The run's own case (the resolved TOML its checkpoint carries) with the overrides.
@@ -136,7 +155,10 @@ std::vector<TransitionRow> redetect_transitions(const std::vector<fs::path>& dir
       const Case c = saved_case(folder, overrides);
       if (!c.declared("coupling"))
         throw InputError({fmt::format("{}: its case has no [coupling] section", folder.string())});
-      const CouplingSetup k = coupling_setup(c);
+      CouplingSetup k = coupling_setup(c);
+      // The run's own reference packing when its inputs are unchanged; else the one for the
+      // overridden inputs (cached, or measured now).
+      resolve_reference_packing(c, k.criteria, stored_reference(folder));
       if (k.criteria.min_pressure || k.criteria.max_fluctuation)
         throw InputError({fmt::format(
             "{}: coupling.min_pressure and coupling.max_fluctuation need per-window pressure and "
@@ -146,7 +168,16 @@ std::vector<TransitionRow> redetect_transitions(const std::vector<fs::path>& dir
       row.folder = folder;
       row.swept = swept;
       row.criteria = k.criteria;
-      row.result = detect_transition(saved_windows(folder), k.criteria, k.scale);
+      const auto windows = saved_windows(folder);
+      if ((k.criteria.backbone && windows.front().backbone_coordination.empty()) ||
+          ((k.criteria.min_axial_stress || k.criteria.stress_rises) &&
+           windows.front().axial_stress.empty()))
+        throw InputError({fmt::format(
+            "{}: the channel criteria (coupling.criteria = \"channel\") need the per-window "
+            "backbone coordination and axial stress, which this run's results.h5 does not keep "
+            "(a run of an older feedzone): re-detect with --set coupling.criteria=bulk",
+            folder.string())});
+      row.result = detect_transition(windows, k.criteria, k.scale);
       rows.push_back(std::move(row));
     }
   return rows;
@@ -158,13 +189,14 @@ int run_transition_command(const std::vector<fs::path>& dirs,
   std::string table =
       "folder,swept,found,x_m,x_LD,uncertainty_LD,turns,windows_found,windows,max_packing,"
       "max_packing_x_m,max_coordination,max_coordination_x_m,min_packing,min_coordination,"
-      "sustain_length_m,onset,windows_required\n";
+      "sustain_length_m,onset,windows_required,coordination,packing_threshold,reference_packing,"
+      "min_axial_stress_Pa,stress_rises\n";
   for (const auto& r : rows) {
     const auto& t = r.result;
     std::cout << r.folder.string() << (r.swept.empty() ? "" : " (" + r.swept + ")") << ": "
               << t.describe() << "\n";
     table += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.folder.string(), r.swept,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.folder.string(), r.swept,
         t.found ? 1 : 0, t.found ? csv_number(t.x) : "", t.found ? csv_number(t.x_over_d) : "",
         t.found ? csv_number(t.uncertainty_x_over_d) : "", t.found ? csv_number(t.turns) : "",
         t.windows_found, t.windows, csv_number(t.max_packing), csv_number(t.max_packing_x),
@@ -172,7 +204,11 @@ int run_transition_command(const std::vector<fs::path>& dirs,
         csv_number(r.criteria.min_packing), csv_number(r.criteria.min_coordination),
         csv_number(t.sustain_length),
         r.criteria.onset == TransitionCriteria::Onset::first ? "first" : "persistent",
-        r.criteria.windows_required == 0 ? t.windows : r.criteria.windows_required);
+        r.criteria.windows_required == 0 ? t.windows : r.criteria.windows_required,
+        r.criteria.backbone ? "backbone" : "mechanical", csv_number(t.packing_threshold),
+        r.criteria.reference_packing ? csv_number(*r.criteria.reference_packing) : "",
+        r.criteria.min_axial_stress ? csv_number(*r.criteria.min_axial_stress) : "",
+        r.criteria.stress_rises ? 1 : 0);
   }
   if (!csv.empty()) {
     const fs::path tmp = fs::path(csv.string() + ".tmp");

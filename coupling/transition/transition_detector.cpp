@@ -33,6 +33,8 @@ void check_window(const AxialProfile& w, const AxialProfile& first, std::size_t 
   same(w.coordination, "coordination", false);
   same(w.pressure, "pressure", true);
   same(w.fluctuation, "fluctuation", true);
+  same(w.backbone_coordination, "backbone_coordination", true);
+  same(w.axial_stress, "axial_stress", true);
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(w.x[i]) || (i > 0 && !(w.x[i] > w.x[i - 1])))
       fail(fmt::format("{}: bin centres must be finite and strictly increasing (x[{}] = {})", name,
@@ -44,6 +46,11 @@ void check_window(const AxialProfile& w, const AxialProfile& first, std::size_t 
     fail(name + ": the stress criterion (min_pressure) needs the pressure profile");
   if (c.max_fluctuation && w.fluctuation.empty())
     fail(name + ": the fluctuation criterion (max_fluctuation) needs the fluctuation profile");
+  if (c.backbone && w.backbone_coordination.empty())
+    fail(name + ": the backbone coordination criterion needs the backbone coordination profile");
+  if ((c.min_axial_stress || c.stress_rises) && w.axial_stress.empty())
+    fail(name + ": the axial stress criterion (min_axial_stress, stress_rises) needs the axial "
+                "stress profile");
   if (&w != &first) {
     if (w.x.size() != first.x.size()) fail(name + ": windows must share the bins (bin count)");
     for (std::size_t i = 0; i < n; ++i)
@@ -54,12 +61,31 @@ void check_window(const AxialProfile& w, const AxialProfile& first, std::size_t 
 }
 
 // Every comparison is written so that NaN fails.
+const std::vector<double>& coordination_of(const AxialProfile& w, const TransitionCriteria& c) {
+  return c.backbone ? w.backbone_coordination : w.coordination;
+}
+
 bool passes(const AxialProfile& w, std::size_t i, const TransitionCriteria& c) {
-  if (!(w.packing[i] >= c.min_packing)) return false;
-  if (!(w.coordination[i] >= c.min_coordination)) return false;
+  if (!(w.packing[i] >= c.packing_threshold())) return false;
+  if (!(coordination_of(w, c)[i] >= c.min_coordination)) return false;
+  if (c.min_axial_stress && !(w.axial_stress[i] >= *c.min_axial_stress)) return false;
   if (c.min_pressure && !(w.pressure[i] >= *c.min_pressure)) return false;
   if (c.max_fluctuation && !(w.fluctuation[i] <= *c.max_fluctuation)) return false;
   return true;
+}
+
+// The least-squares slope of the axial stress against x over bins [a, b) (> 0: rises downstream).
+// NaN-free by construction: every bin of a passing run has a finite stress when the stress is
+// a criterion; otherwise a NaN bin makes the slope NaN, which does not count as rising.
+double stress_slope(const AxialProfile& w, std::size_t a, std::size_t b) {
+  if (b - a < 2) return 0;
+  double mx = 0, my = 0;
+  for (std::size_t i = a; i < b; ++i) mx += w.x[i], my += w.axial_stress[i];
+  mx /= static_cast<double>(b - a), my /= static_cast<double>(b - a);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = a; i < b; ++i)
+    sxy += (w.x[i] - mx) * (w.axial_stress[i] - my), sxx += (w.x[i] - mx) * (w.x[i] - mx);
+  return sxy / sxx;
 }
 
 // The first bin of the onset's run (TransitionCriteria::Onset), if any: passing runs at least
@@ -79,6 +105,7 @@ std::optional<std::size_t> onset_bin(const AxialProfile& w, const TransitionCrit
     double run = 0;
     while (i < n && passes(w, i, c)) run += w.width[i++];
     if (run < enough) continue;
+    if (c.stress_rises && !(stress_slope(w, start, i) > 0)) continue;
     if (c.onset == TransitionCriteria::Onset::first) return start;
     last = start, last_end = w.x[i - 1] + 0.5 * w.width[i - 1];
   }
@@ -98,6 +125,12 @@ void TransitionCriteria::validate() const {
                      min_coordination));
   if (min_pressure && !(*min_pressure >= 0 && std::isfinite(*min_pressure)))
     fail(fmt::format("min_pressure = {} Pa must be >= 0", *min_pressure));
+  if (reference_packing && !(*reference_packing > 0 && *reference_packing < 0.7405))
+    fail(fmt::format("reference_packing = {} must be in (0, 0.7405)", *reference_packing));
+  if (!(min_fill_fraction > 0 && min_fill_fraction <= 1))
+    fail(fmt::format("min_fill_fraction = {} must be in (0, 1]", min_fill_fraction));
+  if (min_axial_stress && !(*min_axial_stress >= 0 && std::isfinite(*min_axial_stress)))
+    fail(fmt::format("min_axial_stress = {} Pa must be >= 0", *min_axial_stress));
   if (max_fluctuation && !(*max_fluctuation > 0 && std::isfinite(*max_fluctuation)))
     fail(fmt::format("max_fluctuation = {} must be > 0", *max_fluctuation));
   if (!std::isfinite(sustain_length)) fail("sustain_length must be finite");
@@ -119,6 +152,7 @@ TransitionResult detect_transition(const std::vector<AxialProfile>& windows,
   TransitionResult r;
   r.windows = windows.size();
   r.sustain_length = criteria.sustain_length > 0 ? criteria.sustain_length : 0.5 * scale.lead;
+  r.packing_threshold = criteria.packing_threshold();
   const AxialProfile& bins = windows.front();
   const std::size_t n = bins.x.size();
 
@@ -130,7 +164,8 @@ TransitionResult detect_transition(const std::vector<AxialProfile>& windows,
     int nphi = 0, nz = 0;
     for (const auto& w : windows) {
       if (std::isfinite(w.packing[i])) phi += w.packing[i], ++nphi;
-      if (std::isfinite(w.coordination[i])) z += w.coordination[i], ++nz;
+      const double zi = coordination_of(w, criteria)[i];
+      if (std::isfinite(zi)) z += zi, ++nz;
     }
     if (nphi && phi / nphi > r.max_packing) r.max_packing = phi / nphi, r.max_packing_x = bins.x[i];
     if (nz && z / nz > r.max_coordination)

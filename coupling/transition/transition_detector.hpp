@@ -25,6 +25,11 @@ struct AxialProfile {
   std::vector<double> coordination; // mean MECHANICAL coordination number (F_n > 0) [-]
   std::vector<double> pressure;     // mean pressure (or barrel normal stress) [Pa], optional
   std::vector<double> fluctuation;  // std(v_down) / |mean(v_down)| [-], optional
+  // Mean coordination of the load-bearing network: contacts with pellets and walls, rattlers
+  // (fewer than two contacts, removed repeatedly) left out (dem/observers/backbone_coordination.hpp)
+  // [-], optional; the channel criteria read it instead of `coordination`.
+  std::vector<double> backbone_coordination;
+  std::vector<double> axial_stress;  // -sigma_xx, compression positive [Pa], optional
 };
 
 // Plug-onset criteria (docs/coupling.md §1). Defaults:
@@ -59,6 +64,26 @@ struct TransitionCriteria {
   double sustain_length = 0;              // [m]; <= 0: lead / 2
   std::size_t windows_required = 0;       // 0 = every window
 
+  // The channel criteria (docs/coupling.md §1.1), each off unless set:
+  // - reference_packing phi_ref: the packing test becomes phi >= min_fill_fraction phi_ref (the
+  //   channel's own jammed packing, coupling/transition/reference_packing.hpp) instead of
+  //   phi >= min_packing;
+  // - backbone: the coordination test reads AxialProfile::backbone_coordination (walls counted,
+  //   rattlers left out) instead of the mean mechanical coordination;
+  // - min_axial_stress: every bin's axial stress -sigma_xx at least this [Pa];
+  // - stress_rises: a passing run counts only if its axial stress rises downstream (the
+  //   least-squares slope of -sigma_xx against x over the run's bins is > 0).
+  std::optional<double> reference_packing;
+  double min_fill_fraction = 0.95;
+  bool backbone = false;
+  std::optional<double> min_axial_stress;  // [Pa]
+  bool stress_rises = false;
+
+  // The packing a bin must reach: min_fill_fraction phi_ref, or min_packing without phi_ref.
+  double packing_threshold() const {
+    return reference_packing ? min_fill_fraction * *reference_packing : min_packing;
+  }
+
   // Throws std::invalid_argument naming the criterion and its physical range.
   void validate() const;
 };
@@ -87,7 +112,9 @@ struct TransitionResult {
   double sustain_length = 0;    // the length used [m]
   // Always filled, on the window-mean profile (mean over windows per bin, NaN bins skipped):
   double max_packing = 0, max_packing_x = 0;            // [-], [m]
-  double max_coordination = 0, max_coordination_x = 0;  // [-], [m]
+  double max_coordination = 0, max_coordination_x = 0;  // [-], [m]; the criteria's coordination
+                                                       // (backbone when TransitionCriteria::backbone)
+  double packing_threshold = 0;  // the packing each bin had to reach [-]
 
   // One line: "plug onset at x = ... m (L/D = ... +- ..., ... turns)" or
   // "none inside the DEM domain (largest packing ... at x = ..., coordination ... at ...)".

@@ -76,12 +76,51 @@ SectionSpec coupling_section() {
                "one_way: one DEM run, then the plug from the transition; two_way: the plug's "
                "pressure at the DEM's end becomes its back pressure, iterated (needs "
                "[back_pressure])."},
+              {"coupling.criteria", ValueType::String, "-", std::string("channel"),
+               Range::one_of({"channel", "bulk"}),
+               "Plug-onset criteria. channel: packing at least min_fill_fraction of the "
+               "channel's reference packing, backbone coordination (walls counted, rattlers "
+               "left out) at least min_coordination, axial stress at least min_axial_stress and "
+               "rising downstream (docs/coupling.md §1.1); bulk: packing at least min_packing "
+               "and mean mechanical coordination at least min_coordination (§1)."},
               {"coupling.min_packing", ValueType::Real, "", 0.58, Range::closed(0.3, 0.74),
-               "Plug onset: packing fraction at least this (Silbert 2010 jamming phi_c ~ "
+               "Bulk criteria: packing fraction at least this (Silbert 2010 jamming phi_c ~ "
                "0.58-0.60 at mu ~ 0.3; RLP 0.555, RCP 0.64)."},
+              {"coupling.min_fill_fraction", ValueType::Real, "", 0.95, Range::open_closed(0.5, 1),
+               "Channel criteria: packing at least this fraction of the channel's reference "
+               "packing (0.95: above the loosest jammed state relative to the jammed one, "
+               "RLP/phi_J = 0.555/0.593 = 0.94; Onoda & Liniger 1990, Agnolin & Roux 2007)."},
+              {.key = "coupling.reference_packing",
+               .type = ValueType::Real,
+               .unit = "",
+               .range = Range{Bound{0.3, false}, Bound{0.7405, false}, {}},
+               .doc = "Channel criteria: the channel's jammed packing, given (left out: measured "
+                      "by a confined compression of a periodic section of the case's channel at "
+                      "reference_pressure, cached per input; docs/coupling.md §1.2).",
+               .optional = true},
+              {"coupling.reference_pressure", ValueType::Real, "Pa", 500.0, Range::open_closed(0, 1e9),
+               "Channel criteria: the stress the compression presses the section to (500 Pa: "
+               "ten times the gravity stress of a full seed channel, an overlap of about 0.5 % "
+               "of d with the seed's spring)."},
+              {"coupling.reference_leads", ValueType::Integer, "", std::int64_t{1},
+               Range::closed(1, 20), "Channel criteria: length of the compressed periodic "
+               "section in leads."},
               {"coupling.min_coordination", ValueType::Real, "", 4.5, Range::closed(3, 12),
-               "Plug onset: mean mechanical coordination number at least this (Silbert 2010 z_c "
-               "~ 4.5-5 at mu ~ 0.3; frictional isostatic bound 4)."},
+               "Plug onset: coordination at least this: the backbone coordination (walls "
+               "counted, rattlers left out) for the channel criteria, the mean mechanical one "
+               "for the bulk criteria (z* ~ 4.5 at mu ~ 0.3: Agnolin & Roux 2007; Silbert 2010 "
+               "z_c ~ 4.5-5)."},
+              {.key = "coupling.min_axial_stress",
+               .type = ValueType::Real,
+               .unit = "Pa",
+               .range = Range::closed(0, 1e9),
+               .doc = "Channel criteria: axial stress -sigma_xx at least this in every bin (left "
+                      "out: ten times the gravity stress of the full channel, 10 phi_ref rho_s g "
+                      "H; 0: no threshold).",
+               .optional = true},
+              {"coupling.stress_rises", ValueType::Boolean, "-", true, Range::any(),
+               "Channel criteria: the axial stress must rise downstream over the plug (least-"
+               "squares slope > 0), as the plug's pressure builds up towards the die."},
               {.key = "coupling.min_pressure",
                .type = ValueType::Real,
                .unit = "Pa",
