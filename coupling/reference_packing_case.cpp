@@ -104,6 +104,7 @@ Summary reference_packing_summary(const ReferenceChoice& r, const Case& c) {
     s.set("backbone_coordination", m.backbone_coordination);
     s.set("rattler_fraction", m.rattler_fraction);
     s.set("max_overlap_fraction", m.max_overlap_fraction);
+    s.set("mean_overlap_fraction", m.mean_overlap_fraction);
     s.set("pellets", m.pellets);
     s.set("measured_pellets", m.measured_pellets);
     s.set("measured_volume_m3", m.measured_volume);

@@ -123,6 +123,7 @@ nlohmann::json to_json(const ReferencePacking& r) {
           {"pressure_Pa", r.pressure},
           {"target_pressure_Pa", r.target_pressure},
           {"max_overlap_fraction", r.max_overlap_fraction},
+          {"mean_overlap_fraction", r.mean_overlap_fraction},
           {"measured_volume_m3", r.measured_volume},
           {"pellets", r.pellets},
           {"measured_pellets", r.measured_pellets},
@@ -141,6 +142,7 @@ ReferencePacking from_json(const nlohmann::json& j) {
   r.pressure = j.at("pressure_Pa").get<double>();
   r.target_pressure = j.at("target_pressure_Pa").get<double>();
   r.max_overlap_fraction = j.at("max_overlap_fraction").get<double>();
+  r.mean_overlap_fraction = j.at("mean_overlap_fraction").get<double>();
   r.measured_volume = j.at("measured_volume_m3").get<double>();
   r.pellets = j.at("pellets").get<std::size_t>();
   r.measured_pellets = j.at("measured_pellets").get<std::size_t>();
@@ -274,6 +276,11 @@ ReferencePacking compress_channel_section(const ReferencePackingInputs& in) {
   r.backbone_coordination = backbone ? static_cast<double>(contacts) / backbone : 0.0;
   r.rattler_fraction = measured ? 1 - static_cast<double>(backbone) / measured : 0.0;
   r.max_overlap_fraction = sys.stats().max_overlap_fraction;
+  double overlap = 0;
+  std::size_t loaded = 0;
+  for (const auto& c : rec.pairs)
+    if (c.normal > 0) overlap += c.overlap / (p.radius[c.i] + p.radius[c.j]), ++loaded;
+  r.mean_overlap_fraction = loaded ? overlap / static_cast<double>(loaded) : 0.0;
   // Point sampling of the measurement region: uniform in x, r^2 and theta over the wedge.
   const CellHash hash(p, d * (1 + in.diameter_spread), period);
   const int nx = 120 * in.leads, nr = 24, nt = 160;

@@ -73,6 +73,8 @@ struct ReferencePacking {
   double pressure = 0;               // the piston's filtered normal stress at the end [Pa]
   double target_pressure = 0;        // [Pa]
   double max_overlap_fraction = 0;   // largest overlap / diameter at the end [-]
+  double mean_overlap_fraction = 0;  // mean overlap / diameter of the load-bearing pellet
+                                     // contacts at the end [-] (the rigid limit: <= 0.01)
   double measured_volume = 0;        // channel volume of the measurement [m^3]
   std::size_t pellets = 0, measured_pellets = 0;
   double wedge_deg = 0;              // the wedge's opening at the end [deg]

@@ -44,7 +44,7 @@ std::string small_case(const std::string& coupling_extra, double pressure = 20.0
          "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
          "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n" +
          test::seed_channel_coupled(0.1016, pressure, 40.0) +
-         "[coupling]\nwindows = 2\n" +
+         "[coupling]\nwindows = 2\nreference_packing = 0.49\n" +
          (coupling_extra.find("window_revolutions") == std::string::npos
               ? std::string("window_revolutions = 0.1\n")
               : std::string()) +

@@ -53,7 +53,8 @@ void key_paths(const nlohmann::json& j, const std::string& prefix, std::vector<s
 bool is_documented(const std::string& key, const std::set<std::string>& names) {
   if (names.count(key)) return true;
   for (auto dot = key.rfind('.'); dot != std::string::npos; dot = key.rfind('.', dot - 1)) {
-    if (names.count(key.substr(0, dot) + ".*")) return true;
+    // "group.*" (the cell's trim takes the asterisk: "group.") documents the whole group.
+    if (names.count(key.substr(0, dot) + ".*") || names.count(key.substr(0, dot) + ".")) return true;
     if (dot == 0) break;
   }
   // A group whose members are documented (e.g. "ledger" for ledger.inserted).

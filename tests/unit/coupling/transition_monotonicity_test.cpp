@@ -3,7 +3,8 @@
 // rpm for one revolution, the last half averaged in two windows) is run at three back pressures;
 // the plug builds up against the zone at the DEM's end and grows upstream with the pressure.
 //
-// Criteria of this test (case inputs, docs/coupling.md §1): the default coordination 4.5, but
+// Criteria of this test (case inputs, docs/coupling.md §1): the bulk criteria (criteria =
+// "bulk"), the default coordination 4.5, but
 // packing 0.4 and a quarter-turn sustain length instead of 0.58 and half a turn. Only ~1.4 turns
 // of material are in the channel, so the plug against the end never fills the channel's cross
 // section: its x-bins average the compacted pellets with the empty part of the section, and
@@ -39,7 +40,8 @@ std::string plug_column_case(double pressure) {
          "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n" +
          test::seed_channel_coupled(0.1524, pressure, 40.0) +
          "[coupling]\nmode = \"one_way\"\nwindows = 2\nwindow_revolutions = 0.25\n"
-         "min_packing = 0.4\nmin_coordination = 4.5\nsustain_length = 0.0127\n";
+         "criteria = \"bulk\"\nmin_packing = 0.4\nmin_coordination = 4.5\n"
+         "sustain_length = 0.0127\n";
 }
 
 struct Located {
