@@ -134,7 +134,7 @@ Summary criteria_summary(const TransitionCriteria& t, const Case& c) {
   s.set("stress_rises", t.stress_rises);
   s.set("min_pressure_Pa", t.min_pressure ? *t.min_pressure : std::nan(""));
   s.set("max_fluctuation", t.max_fluctuation ? *t.max_fluctuation : std::nan(""));
-  s.set("sustain_length_m", t.sustain_length);
+  s.set("sustain_length_m", t.sustain_length > 0 ? t.sustain_length : 0.5 * c.real("screw.lead"));
   s.set("onset", t.onset == TransitionCriteria::Onset::first ? "first" : "persistent");
   s.set("windows_required", t.windows_required);
   return s;
