@@ -1,8 +1,11 @@
 // Where the loose pellets of the DEM become a plug: the transition detector. It reads the DEM's
 // axial profile along the channel (bins along the screw axis x, averaged over several windows,
-// e.g. the last revolutions), applies the plug-onset criteria of docs/coupling.md §1 (packing
-// fraction and mechanical coordination number at the frictional jamming point, optionally a
-// stress floor and a rigid-body test on the down-channel velocity), requires them to hold over a
+// e.g. the last revolutions), applies the plug-onset criteria of docs/coupling.md §1 (the bulk
+// ones: packing fraction and mechanical coordination number at the frictional jamming point; or
+// the channel ones of §1.1: packing against the channel's own jammed packing, the coordination of
+// the load-bearing network with wall contacts, an axial stress above a threshold that rises
+// downstream; optionally a stress floor and a rigid-body test on the down-channel velocity),
+// requires them to hold over a
 // stated length downstream, and reports the location in m, L/D and turns with its uncertainty, or
 // that no transition lies inside the DEM domain together with the largest packing and
 // coordination reached and where. Pure functions of plain data: no DEM or plug types here.
