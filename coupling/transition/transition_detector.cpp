@@ -105,7 +105,12 @@ std::optional<std::size_t> onset_bin(const AxialProfile& w, const TransitionCrit
     double run = 0;
     while (i < n && passes(w, i, c)) run += w.width[i++];
     if (run < enough) continue;
-    if (c.stress_rises && !(stress_slope(w, start, i) > 0)) continue;
+    // The rise is judged up to the DEM's end (domain_end): past it, inside a back-pressure
+    // zone whose body force takes the stress out, the stress falls by construction.
+    std::size_t stop = i;
+    if (c.domain_end)
+      while (stop > start + 2 && w.x[stop - 1] > *c.domain_end) --stop;
+    if (c.stress_rises && !(stress_slope(w, start, stop) > 0)) continue;
     if (c.onset == TransitionCriteria::Onset::first) return start;
     last = start, last_end = w.x[i - 1] + 0.5 * w.width[i - 1];
   }

@@ -75,7 +75,8 @@ struct TransitionCriteria {
   //   rattlers left out) instead of the mean mechanical coordination;
   // - min_axial_stress: every bin's axial stress -sigma_xx at least this [Pa];
   // - stress_rises: a passing run counts only if its axial stress rises downstream (the
-  //   least-squares slope of -sigma_xx against x over the run's bins is > 0).
+  //   least-squares slope of -sigma_xx against x over the run's bins, those up to domain_end
+  //   when it is set and at least two, is > 0).
   std::optional<double> reference_packing;
   double min_fill_fraction = 0.95;
   bool backbone = false;

@@ -107,6 +107,25 @@ TEST(ChannelCriteria, EachCriterionFailingOverTheBedRemovesIt) {
   EXPECT_NEAR(r.x, bin_x(kStep), 1e-12);
 }
 
+TEST(ChannelCriteria, TheRiseIsJudgedUpToTheDomainsEnd) {
+  // The bed's stress rises gently (1000 -> 1100 Pa) up to a back-pressure zone over the last
+  // three bins, whose body force takes it out (510 Pa there, still above the threshold). Over
+  // the whole run the least-squares slope is negative; up to the zone's face (domain_end) it is
+  // positive: the plug is found, at the known bin, only when the rise is judged up to the face.
+  AxialProfile p = profile();
+  const int face = kBins - 3;
+  for (int i = kStep; i < kBins; ++i)
+    p.axial_stress[i] = i < face ? 1000 + 100.0 * (i - kStep) / (face - 1 - kStep) : 510;
+  auto c = channel();
+  EXPECT_FALSE(detect_transition({p}, c, kScale).found);
+  c.domain_end = face * kWidth;
+  const auto r = detect_transition({p}, c, kScale);
+  ASSERT_TRUE(r.found) << r.describe();
+  EXPECT_NEAR(r.x, bin_x(kStep), 1e-12);
+  // A bed whose stress falls everywhere upstream of the face is no plug.
+  EXPECT_FALSE(detect_transition({profile(-1)}, c, kScale).found);
+}
+
 TEST(ChannelCriteria, TheReferencePackingSetsTheThreshold) {
   // A bed at 0.475 is full for a channel whose jammed packing is 0.49 (threshold 0.4655), not for
   // one at 0.52 (0.494): the same profile, another channel.
