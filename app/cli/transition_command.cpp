@@ -157,9 +157,6 @@ std::vector<TransitionRow> redetect_transitions(const std::vector<fs::path>& dir
       if (!c.declared("coupling"))
         throw InputError({fmt::format("{}: its case has no [coupling] section", folder.string())});
       CouplingSetup k = coupling_setup(c);
-      // The run's own reference packing when its inputs are unchanged; else the one for the
-      // overridden inputs (cached, or measured now).
-      resolve_reference_packing(c, k.criteria, stored_reference(folder));
       if (k.criteria.min_pressure || k.criteria.max_fluctuation)
         throw InputError({fmt::format(
             "{}: coupling.min_pressure and coupling.max_fluctuation need per-window pressure and "
@@ -168,7 +165,6 @@ std::vector<TransitionRow> redetect_transitions(const std::vector<fs::path>& dir
       TransitionRow row;
       row.folder = folder;
       row.swept = swept;
-      row.criteria = k.criteria;
       const auto windows = saved_windows(folder);
       if ((k.criteria.backbone && windows.front().backbone_coordination.empty()) ||
           ((k.criteria.min_axial_stress || k.criteria.stress_rises) &&
@@ -178,6 +174,10 @@ std::vector<TransitionRow> redetect_transitions(const std::vector<fs::path>& dir
             "backbone coordination and axial stress, which this run's results.h5 does not keep "
             "(a run of an older feedzone): re-detect with --set coupling.criteria=bulk",
             folder.string())});
+      // The run's own reference packing when its inputs are unchanged; else the one for the
+      // overridden inputs (cached, or measured now).
+      resolve_reference_packing(c, k.criteria, stored_reference(folder));
+      row.criteria = k.criteria;
       row.result = detect_transition(windows, k.criteria, k.scale);
       rows.push_back(std::move(row));
     }
