@@ -7,53 +7,56 @@
 #include <iostream>
 #include <numbers>
 
+#include "app/config/case_config.hpp"
 #include "app/scene/dem_scene.hpp"
 
 namespace fz::coupling {
 
 ReferencePackingInputs reference_packing_inputs(const Case& c) {
+  const CaseConfig k = read_config(c);
+  const ScrewConfig& screw = k.screw.value();
+  const ParticlesConfig& particles = k.particles.value();
+  const ContactConfig& contact = k.contact.value();
+  const CouplingConfig& coupling = k.coupling.value();
   ReferencePackingInputs in;
-  in.barrel_radius = 0.5 * c.real("barrel.diameter");
-  in.root_radius = in.barrel_radius - c.real("screw.channel_depth");
-  in.lead = c.real("screw.lead");
+  in.barrel_radius = k.barrel_radius();
+  in.root_radius = k.root_radius();
+  in.lead = screw.lead;
   auto& f = in.flight;
-  f.tip_clearance = c.real("screw.tip_clearance");
-  f.thickness = c.real("screw.flight_thickness");
-  f.thickness_kind = c.text("screw.flight_thickness_kind") == "normal"
-                         ? dem::FlightThickness::Normal
-                         : dem::FlightThickness::Axial;
-  f.starts = static_cast<int>(c.integer("screw.flights"));
-  f.start_angle = c.real("screw.start_angle");
-  f.distance = c.text("screw.flight_distance") == "exact" ? dem::FlightDistance::Exact
-                                                          : dem::FlightDistance::SeedApproximate;
-  in.barrel_friction = c.real("barrel.friction");
-  in.screw_friction = c.real("screw.friction");
-  in.diameter = c.real("particles.diameter");
-  in.diameter_spread = c.real("particles.diameter_spread");
-  in.density = c.real("particles.density");
-  in.law = make_law(c);
+  f.tip_clearance = screw.tip_clearance;
+  f.thickness = screw.flight_thickness;
+  f.thickness_kind = screw.flight_thickness_kind;
+  f.starts = screw.flights;
+  f.start_angle = screw.start_angle;
+  f.distance = screw.flight_distance;
+  in.barrel_friction = k.barrel.value().friction;
+  in.screw_friction = screw.friction;
+  in.diameter = particles.diameter;
+  in.diameter_spread = particles.diameter_spread;
+  in.density = particles.density;
+  in.law = make_law(contact);
   const double d_min = in.diameter * (1 - in.diameter_spread);
   const double m_min = in.density * std::numbers::pi / 6 * d_min * d_min * d_min;
   in.settings.dt = dem::stiff_contact_time(in.law, 0.5 * m_min) / 20;
-  in.settings.mu = c.real("contact.friction");
-  in.settings.skin = c.real("neighbours.skin") * in.diameter * (1 + in.diameter_spread);
-  in.pressure = c.real("coupling.reference_pressure");
-  in.leads = static_cast<int>(c.integer("coupling.reference_leads"));
+  in.settings.mu = contact.friction;
+  in.settings.skin = k.neighbours.skin * k.largest_diameter();
+  in.pressure = coupling.reference_pressure;
+  in.leads = coupling.reference_leads;
   in.seed = 1;
-  in.identity = fmt::format("law {} k {:.17g} e {:.17g} kt {:.17g} gamma {:.17g}",
-                            c.text("contact.law"), c.real("contact.stiffness"),
-                            c.real("contact.restitution"),
-                            c.real("contact.tangential_stiffness_ratio"), c.real("contact.gamma"));
+  in.identity = fmt::format("law {} k {:.17g} e {:.17g} kt {:.17g} gamma {:.17g}", contact.law,
+                            contact.stiffness, contact.restitution,
+                            contact.tangential_stiffness_ratio, contact.gamma);
   return in;
 }
 
 std::optional<ReferenceChoice> resolve_reference_packing(
     const Case& c, TransitionCriteria& criteria,
     const std::optional<std::pair<double, std::string>>& stored) {
-  if (!c.declared("coupling") || c.text("coupling.criteria") != "channel") return std::nullopt;
+  const CaseConfig k = read_config(c);
+  if (!k.coupling || !k.coupling->channel_criteria) return std::nullopt;
   ReferenceChoice r;
-  if (c.has("coupling.reference_packing")) {
-    r.packing = c.real("coupling.reference_packing");
+  if (k.coupling->criteria.reference_packing) {
+    r.packing = *k.coupling->criteria.reference_packing;
     r.source = "case";
   } else {
     const ReferencePackingInputs in = reference_packing_inputs(c);
@@ -80,23 +83,24 @@ std::optional<ReferenceChoice> resolve_reference_packing(
     }
   }
   criteria.reference_packing = r.packing;
-  if (!c.has("coupling.min_axial_stress")) {
+  if (!k.coupling->criteria.min_axial_stress) {
     // Ten times the gravity stress of the full channel (docs/coupling.md §1.1).
     constexpr double g = 9.80665;
     criteria.min_axial_stress =
-        10 * r.packing * c.real("particles.density") * g * c.real("screw.channel_depth");
+        10 * r.packing * k.particles.value().density * g * k.screw.value().channel_depth;
   }
   return r;
 }
 
 Summary reference_packing_summary(const ReferenceChoice& r, const Case& c) {
+  const CouplingConfig k = read_coupling(c);
   Summary s;
   s.set("packing", r.packing);
   s.set("source", r.source);
   if (!r.key.empty()) s.set("key", r.key);
   if (r.source != "case") {
-    s.set("pressure_target_Pa", c.real("coupling.reference_pressure"));
-    s.set("leads", c.integer("coupling.reference_leads"));
+    s.set("pressure_target_Pa", k.reference_pressure);
+    s.set("leads", k.reference_leads);
   }
   if (r.measured) {
     const auto& m = *r.measured;
@@ -118,9 +122,10 @@ Summary reference_packing_summary(const ReferenceChoice& r, const Case& c) {
 }
 
 Summary criteria_summary(const TransitionCriteria& t, const Case& c) {
+  const CaseConfig k = read_config(c);
   Summary s;
-  const bool channel = c.text("coupling.criteria") == "channel";
-  s.set("kind", c.text("coupling.criteria"));
+  const bool channel = k.coupling.value().channel_criteria;
+  s.set("kind", channel ? "channel" : "bulk");
   s.set("packing_threshold", t.packing_threshold());
   if (channel) {
     s.set("min_fill_fraction", t.min_fill_fraction);
@@ -134,7 +139,7 @@ Summary criteria_summary(const TransitionCriteria& t, const Case& c) {
   s.set("stress_rises", t.stress_rises);
   s.set("min_pressure_Pa", t.min_pressure ? *t.min_pressure : std::nan(""));
   s.set("max_fluctuation", t.max_fluctuation ? *t.max_fluctuation : std::nan(""));
-  s.set("sustain_length_m", t.sustain_length > 0 ? t.sustain_length : 0.5 * c.real("screw.lead"));
+  s.set("sustain_length_m", t.sustain_length > 0 ? t.sustain_length : 0.5 * k.screw.value().lead);
   s.set("onset", t.onset == TransitionCriteria::Onset::first ? "first" : "persistent");
   s.set("windows_required", t.windows_required);
   return s;
