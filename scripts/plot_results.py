@@ -447,7 +447,10 @@ def plot_transition_study(d, s):
                     continue
                 pts.append((num(sw.split("=", 1)[1]), num(row["x_LD"]),
                             num(row["uncertainty_LD"])))
-                crit = (f"packing ≥ {num(row['min_packing']):g}, Z ≥ "
+                # The threshold used (channel criteria: fill fraction x reference packing).
+                phi = num(row.get("packing_threshold", row["min_packing"]))
+                zkind = "Z*" if row.get("coordination") == "backbone" else "Z"
+                crit = (f"packing ≥ {phi:.3g}, {zkind} ≥ "
                         f"{num(row['min_coordination']):g}, {row['onset']}, "
                         f"{row.get('windows_required', '?')} of {row['windows']} windows")
         if pts:

@@ -109,6 +109,11 @@ struct CouplingConfig {
   double pressure_tolerance = 0;
   double mass_flow_tolerance = 0;
   int max_iterations = 0;
+  // The channel criteria (coupling.criteria = "channel", docs/coupling.md §1.1) and the
+  // confined compression that measures their reference packing (§1.2).
+  bool channel_criteria = true;
+  double reference_pressure = 0;  // [Pa]
+  int reference_leads = 1;
 };
 CouplingConfig read_coupling(const Case& c);
 

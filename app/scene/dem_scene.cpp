@@ -15,8 +15,6 @@
 
 namespace fz::coupling {
 
-namespace {
-
 dem::ContactLaw make_law(const ContactConfig& k) {
   dem::ContactInputs in;
   in.stiffness = k.stiffness;
@@ -25,6 +23,8 @@ dem::ContactLaw make_law(const ContactConfig& k) {
   in.gamma = k.gamma;
   return dem::find_law(k.law)->make(in);  // the schema admits only table names
 }
+
+namespace {
 
 // Rolling resistance only where a coefficient is above 0: otherwise the force loop is compiled
 // without it (runs without rolling resistance are unchanged bit for bit).

@@ -19,6 +19,7 @@ struct TimeStepInfo {
   bool automatic = false;
 };
 
+struct ContactConfig;   // app/config/case_config.hpp
 struct ExtruderScene;  // app/scene/extruder_scene.hpp
 class Measurements;    // app/observe/measurements.hpp
 
@@ -29,6 +30,9 @@ struct DemScene {
   std::shared_ptr<ExtruderScene> extruder{};  // a case with [screw]: its walls, feed, speed
   std::shared_ptr<Measurements> measurements{};  // the run's observers (set by run_case)
 };
+
+// The case's contact law ([contact]).
+dem::ContactLaw make_law(const ContactConfig& k);
 
 // The time step the case asks for (run.dt, or run.dt_fraction of the stiffest contact's
 // duration) and its stable limit; an InputError above the limit (unless run.allow_unstable_dt).
