@@ -15,11 +15,12 @@
 #include "dem/walls/hopper_throat.hpp"
 #include "dem/walls/plane.hpp"
 #include "dem/walls/screw_root.hpp"
+#include "dem/walls/servo_plate.hpp"
 
 namespace fz::dem {
 
 using WallShape = std::variant<Plane, CylinderInside, CylinderOutside, HelicalFlight, ScrewRoot,
-                               Barrel, HopperThroat>;
+                               Barrel, HopperThroat, ServoPlate>;
 
 // How far a point of the surface moves per radian of rotation about the wall's own x axis (the
 // screw axis): 0 for shapes symmetric about it, the largest radius for the flight, and infinity
@@ -34,6 +35,7 @@ inline Real sweep_radius(const WallShape& shape) {
     Real operator()(const ScrewRoot&) const { return 0; }
     Real operator()(const Barrel& b) const { return b.params().radius; }
     Real operator()(const HopperThroat&) const { return inf; }
+    Real operator()(const ServoPlate&) const { return inf; }  // moves along its normal only
   } visitor;
   return std::visit(visitor, shape);
 }
