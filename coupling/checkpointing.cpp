@@ -88,7 +88,8 @@ void refuse_other_scene(const CheckpointData& data, const fs::path& file, const 
 }
 
 // Restores data into the scene, refusing what does not fit it.
-void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c) {
+void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, const Case& c,
+             bool resume) {
   refuse_other_scene(data, file, c);
   const auto& st = data.state;
   if (data.meta.law != scene.law || st.contacts.law != scene.law)
@@ -96,13 +97,28 @@ void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, 
         "{}: the checkpoint's contact law is '{}' but the case's is '{}' ({}); a run can only "
         "continue with the law its contact histories belong to",
         file.string(), data.meta.law, scene.law, c.where("contact.law"))});
-  if (st.wall_angle.size() != scene.system.walls().size())
+  // A state made without the back-pressure plate (a pre-fill, an open-discharge run) continues
+  // with the plate this case adds as its last wall: the plate has no contacts in it yet.
+  dem::SystemState padded;
+  BackPressureWall* bpw = scene.extruder ? scene.extruder->back_pressure_wall.get() : nullptr;
+  if (bpw && st.wall_angle.size() + 1 == scene.system.walls().size() &&
+      st.wall_angle_build.size() + 1 == scene.system.walls().size()) {
+    padded = st;
+    padded.wall_angle.push_back(0);
+    padded.wall_angle_build.push_back(0);
+  }
+  const dem::SystemState& use = padded.wall_angle.empty() ? st : padded;
+  if (use.wall_angle.size() != scene.system.walls().size())
     throw InputError({fmt::format(
         "{}: the checkpoint has {} wall(s) but the case's scene has {}; a run can only continue "
         "in a scene with the same walls",
         file.string(), st.wall_angle.size(), scene.system.walls().size())});
   try {
-    scene.system.restore_state(st);
+    // The plate where the state had it (its keys are there when the state was made with it).
+    if (bpw && data.meta.reals.count("back_pressure.travel_m"))
+      bpw->restore(data.meta, scene.system, resume);
+    scene.system.restore_state(use);
+    if (bpw) bpw->servo->sync_rebuilds(scene.system);
   } catch (const std::exception& e) {
     throw InputError(
         {fmt::format("{}: cannot restore it into the case's scene: {}", file.string(), e.what())});
@@ -130,6 +146,7 @@ void save_extruder(const ExtruderScene& ex, CheckpointMeta& m) {
       static_cast<std::int64_t>(ex.guard.checks() + ex.escape_checks_before);
   m.integers["extruder.discharged_at_start"] = static_cast<std::int64_t>(ex.discharged_at_start);
   m.integers["extruder.crossings_at_start"] = ex.crossings_at_start;
+  if (ex.back_pressure_wall) ex.back_pressure_wall->save(m);
   if (ex.feed) {
     m.rng_state = ex.feed->rng().state();
     m.rng_in_use = true;
@@ -182,7 +199,7 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
   span.end_step = steps;
   if (!opt.resume_file.empty()) {
     const CheckpointData data = read_or_refuse(opt.resume_file);
-    restore(scene, data, opt.resume_file, c);
+    restore(scene, data, opt.resume_file, c, true);
     const auto& m = data.meta;
     span.start_step = static_cast<std::uint64_t>(required(m.integers, "start_step", opt.resume_file));
     span.end_step = static_cast<std::uint64_t>(required(m.integers, "end_step", opt.resume_file));
@@ -204,7 +221,7 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
     if (scene.extruder) restore_extruder(*scene.extruder, m, opt.resume_file);
   } else if (!opt.from.empty()) {
     const CheckpointData data = read_or_refuse(opt.from);
-    restore(scene, data, opt.from, c);
+    restore(scene, data, opt.from, c, false);
     span.start_step = data.state.steps;
     span.end_step = data.state.steps + steps;
     span.started_from = opt.from.string();

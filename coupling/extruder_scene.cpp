@@ -79,7 +79,11 @@ void build_extruder(const Case& c, DemScene& scene) {
   ex->guarded_walls.push_back(sys.add_wall(barrel));
 
   const double mu_screw = c.real("screw.friction");
-  const dem::Wall root = wall("root", dem::ScrewRoot::constant(Rr, x0, x1), mu_screw);
+  // With the back-pressure wall the root runs on past the flights for its land.
+  const bool plate = !ex->periodic && c.declared("back_pressure") &&
+                     c.text("back_pressure.boundary") == "wall";
+  const double root_end = plate ? x1 + back_pressure_land(c) : x1;
+  const dem::Wall root = wall("root", dem::ScrewRoot::constant(Rr, x0, root_end), mu_screw);
   const std::size_t iroot = sys.add_wall(root);
   dem::HelicalFlightParams fp;
   fp.root_radius = Rr;
@@ -118,9 +122,10 @@ void build_extruder(const Case& c, DemScene& scene) {
                       c.real("barrel.friction")));
     ex->open_discharge = c.text("discharge.type") == "open";
     const dem::Plane end{dem::Vec3(len, 0, 0), -dem::Vec3::UnitX()};
-    if (ex->open_discharge)
-      sys.add_sink(end);
-    else
+    // The back-pressure wall closes the open end with its plate (and removes what passes it).
+    if (ex->open_discharge) {
+      if (!plate) sys.add_sink(end);
+    } else
       sys.add_wall(wall("end_plate", end, c.real("discharge.plate_friction")));
   }
 
@@ -177,7 +182,9 @@ void build_extruder(const Case& c, DemScene& scene) {
 
   // The back pressure at the open discharge: only a case that declares it pays for it (one force
   // field, a pass over the pellets per step).
-  if (c.declared("back_pressure")) {
+  if (c.declared("back_pressure") && c.text("back_pressure.boundary") == "wall") {
+    ex->back_pressure_wall = build_back_pressure_wall(c, sys);  // the last wall of the scene
+  } else if (c.declared("back_pressure")) {
     try {
       ex->back_pressure =
           std::make_shared<dem::BackPressureZone>(back_pressure_params(c), sys.time());
@@ -218,6 +225,7 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) 
     const double omega = screw_omega(rpm_now);
     for (auto w : screw_walls) sys.walls_mut()[w].motion.omega = omega;
     const double turn = std::abs(omega) * dt;  // exactly what `turned` gains below
+    if (back_pressure_wall) back_pressure_wall->before_step(sys);
     if (m) m->before_step(sys, turn);
     sys.step();
     ++steps_run;
@@ -228,6 +236,7 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) 
     power_sum += -tq * omega * dt;  // what the drive supplies: the pellets' torque opposes it
     if (omega != 0) rotating_time += dt;
     turned += turn;
+    if (back_pressure_wall) back_pressure_wall->after_step(sys);
     if (m) m->after_step(sys, this, turn);
 
     if (steps_run % guard_interval == 0) guard.check(sys);
@@ -245,6 +254,12 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) 
 
 void ExtruderScene::restart_back_pressure(double t) {
   if (back_pressure) *back_pressure = dem::BackPressureZone(back_pressure->params(), t);
+  if (back_pressure_wall) back_pressure_wall->restart(t);
+}
+
+void ExtruderScene::set_back_pressure(double P, double t) {
+  if (back_pressure) back_pressure->set_pressure(P, t);
+  if (back_pressure_wall) back_pressure_wall->set_pressure(P, t);
 }
 
 std::string ExtruderScene::progress() const {
@@ -253,6 +268,10 @@ std::string ExtruderScene::progress() const {
   if (back_pressure)
     s += fmt::format("  P {:.4g} Pa on {}", back_pressure->last().pressure,
                      back_pressure->last().pellets);
+  if (back_pressure_wall) {
+    const auto& r = back_pressure_wall->servo->last();
+    s += fmt::format("  plate {:.4g}/{:.4g} N gap {:.2f} mm", r.force, r.target, 1e3 * r.travel);
+  }
   if (guard.count()) s += fmt::format("  ESCAPED {}", guard.count());
   if (prefill && stopped) s += settled ? "  settled" : "  settling";
   return s;
@@ -294,10 +313,12 @@ void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
     out = static_cast<double>(sys.ledger().period_crossings) - static_cast<double>(crossings_at_start);
   if (open_discharge || periodic)
     s.set("throughput_kg_per_h", elapsed > 0 ? out * mean_pellet_mass / elapsed * 3600 : 0.0);
+  if (back_pressure_wall) back_pressure_wall->summarise(s);
   if (back_pressure) {
     const auto& bp = back_pressure->params();
     const auto& last = back_pressure->last();
     Summary b;
+    b.set("boundary", "zone");
     b.set("target_pressure_Pa", bp.pressure);
     b.set("applied_pressure_Pa", last.pressure);
     b.set("pellets_in_zone", last.pellets);

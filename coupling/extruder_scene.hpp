@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/back_pressure_wall.hpp"
 #include "coupling/case/case.hpp"
 #include "coupling/output/summary.hpp"
 #include "dem/boundaries/back_pressure.hpp"
@@ -60,6 +61,12 @@ struct ExtruderScene {
   // [back_pressure]: the zone the System applies as a force field (shared with it); null when the
   // case declares none. The two-way coupling calls set_pressure on it between DEM iterations.
   std::shared_ptr<dem::BackPressureZone> back_pressure;
+  // [back_pressure] boundary = "wall" (the default): the plate past the tip (back_pressure_wall.hpp);
+  // null otherwise. At most one of the two is set.
+  std::shared_ptr<BackPressureWall> back_pressure_wall;
+  bool has_back_pressure() const { return back_pressure || back_pressure_wall; }
+  // New target pressure [Pa] at time t, ramped (the two-way iteration).
+  void set_back_pressure(double P, double t);
   // Restarts the zone's ramp from 0 at time t [s] (the run's start: a run --from a checkpoint
   // starts its ramp there, not at the time the scene was built).
   void restart_back_pressure(double t);

@@ -240,9 +240,9 @@ int run_case(const Case& c, const RunOptions& opt) {
         if (!dem_runs.empty()) {
           // A further DEM run of the same System at the new back pressure: the zone ramps to P
           // over back_pressure.ramp_time, and the observers start fresh windows now.
-          if (!ex.back_pressure)
-            throw std::logic_error("two-way coupling without a back-pressure zone");
-          ex.back_pressure->set_pressure(P, sys.time());
+          if (!ex.has_back_pressure())
+            throw std::logic_error("two-way coupling without a back pressure");
+          ex.set_back_pressure(P, sys.time());
           m.restart_averaging(sys.time());
           const double rpm = std::abs(ex.speed.at(sys.time() - ex.t_start));
           if (!(rpm > 0))

@@ -10,7 +10,8 @@
 // into the pellets), F_t the target (ramped linearly from the previous target over ramp_time;
 // F_set the larger of the set target and the ramp's start; a zero target lets the plate retreat),
 // u the plate's travel from its home along -n (u > 0: retreat, away from the pellets), kept in
-// [u_min, u_max]. The error is relative, so one gain serves every target: with the plate on a
+// [u_min, u_max]. The caller may scale F_t by the share of the face the pellets cover, so that a
+// few pellets touching the plate feel the pressure on their own area, not the whole force. The error is relative, so one gain serves every target: with the plate on a
 // bed of contact stiffness K_b [N/m] the loop settles with the time constant F_t / (K_b k_p); a
 // case whose spring carries its pressure at a fixed overlap (docs/coupling.md §2.3) has K_b ∝ F_t,
 // so the time constant does not change with the pressure. Since the output is a speed, the
@@ -20,8 +21,8 @@
 // steady speed. No pellet is pushed individually: all force goes through contacts.
 //
 // Neighbour lists: the plate's candidates are the pellets within cutoff + reach of its plane at a
-// rebuild; update() forces a rebuild when the plate has moved more than `reach` since the last one,
-// so no contact is missed (the lists' own skin covers the pellets' motion).
+// rebuild; before_step() forces a rebuild when the plate has moved more than `reach` since the
+// last one, so no contact is missed (the lists' own skin covers the pellets' motion).
 // Units: SI (N, m, s).
 #pragma once
 #include <algorithm>
@@ -68,6 +69,7 @@ struct StressServoReport {
 // What a checkpoint keeps so that a resumed run continues exactly.
 struct StressServoState {
   Real travel = 0, integral = 0, ramp_from = 0, ramp_start = 0, target = 0;
+  Real travel_at_build = 0;  // u when the lists were last built
   StressServoReport last;
 };
 
@@ -98,6 +100,7 @@ class StressServo {
     require(u_ >= p_.min_travel && u_ <= p_.max_travel, "travel [m]", "in [min, max]_travel", u_);
     last_.time = start_time;
     last_.travel = u_;
+    u_build_ = u_;
   }
 
   // F_t(t): linear from the target before the last set_target (0 at the start) over ramp_time.
@@ -116,8 +119,11 @@ class StressServo {
   }
 
   // After each System::step(): reads the plate's reaction from that step, moves the plate for
-  // the next one (explicit: u += u' dt), and accumulates the means.
-  void update(System& sys) {
+  // the next one (explicit: u += u' dt), and accumulates the means. `coverage` in [0, 1] scales
+  // the target: the share of the face the pellets present (1: a bed covers it), so that a few
+  // pellets arriving at the plate are pressed with the pressure on their own area, not the
+  // whole force.
+  void update(System& sys, Real coverage = 1) {
     const Real dt = sys.settings().dt, t = sys.time();
     Wall& w = sys.walls_mut()[wall_];
     auto* plate = std::get_if<ServoPlate>(&w.shape);
@@ -127,7 +133,7 @@ class StressServo {
       u_build_ = u_;
     }
     const Real force = -w.reaction_force.dot(plate->normal);
-    const Real target = target_at(t);
+    const Real target = target_at(t) * std::clamp<Real>(coverage, 0, 1);
     // Relative to the set target (not the ramped one), so that the gain is the same during a ramp.
     const Real scale = std::max<Real>({p_.target_force, ramp_from_, Real(1e-12)});
     const Real e = (force - target) / scale;
@@ -140,7 +146,7 @@ class StressServo {
     if (!saturated || (e > 0) != (v > 0)) integral_ += e * dt;
     u_ = uc;
     plate->point = home_ - u_ * plate->normal;
-    if (std::abs(u_ - u_build_) > plate->reach) sys.particles_mut();  // rebuild before next forces
+    rebuild_due_ = std::abs(u_ - u_build_) > plate->reach;
     last_.time = t;
     last_.target = target;
     last_.force = force;
@@ -154,23 +160,43 @@ class StressServo {
     if (saturated) ++last_.saturated_samples;
   }
 
+  // Before the next System::step(): when the plate has moved more than its reach since the lists
+  // were built, they are rebuilt in that step (not after a step, whose state must stay complete
+  // for a checkpoint).
+  void before_step(System& sys) {
+    if (rebuild_due_) sys.particles_mut();
+    rebuild_due_ = false;
+  }
+
   void reset_means() {
     last_.force_sum = last_.target_sum = last_.force_sq_sum = 0;
     last_.samples = last_.saturated_samples = 0;
   }
 
-  StressServoState state() const { return {u_, integral_, ramp_from_, ramp_start_, p_.target_force, last_}; }
-  void set_state(const StressServoState& s, System& sys) {
+  StressServoState state() const {
+    return {u_, integral_, ramp_from_, ramp_start_, p_.target_force, u_build_, last_};
+  }
+  // Takes back a state(); with `sys`, also puts the plate where it was when that state's lists
+  // were built (do this before System::restore_state, which rebuilds the lists as they were, as
+  // it does with the walls' build-time angles), and sync_rebuilds() after it.
+  void set_state(const StressServoState& s, System* sys = nullptr) {
     u_ = s.travel;
     integral_ = s.integral;
     ramp_from_ = s.ramp_from;
     ramp_start_ = s.ramp_start;
     p_.target_force = s.target;
     last_ = s.last;
+    if (!sys) return;
+    Wall& w = sys->walls_mut()[wall_];
+    u_build_ = s.travel_at_build;
+    if (auto* plate = std::get_if<ServoPlate>(&w.shape)) plate->point = home_ - u_build_ * plate->normal;
+  }
+  // After System::restore_state: the plate where the state had it, and the rebuild count from
+  // here on the System's.
+  void sync_rebuilds(System& sys) {
     Wall& w = sys.walls_mut()[wall_];
     if (auto* plate = std::get_if<ServoPlate>(&w.shape)) plate->point = home_ - u_ * plate->normal;
     rebuilds_seen_ = sys.stats().rebuilds;
-    u_build_ = u_;
   }
 
   const StressServoParams& params() const { return p_; }
@@ -186,6 +212,7 @@ class StressServo {
   Real ramp_from_ = 0, ramp_start_ = 0;
   std::uint64_t rebuilds_seen_ = ~std::uint64_t{0};
   Real u_build_ = 0;
+  bool rebuild_due_ = false;
   StressServoReport last_;
 };
 

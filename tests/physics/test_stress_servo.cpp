@@ -83,6 +83,7 @@ Held hold(Column& c, Real t_end, Real window) {
   int n = 0;
   Real x_plate = 0;
   while (c.sys.time() < t_end) {
+    c.servo->before_step(c.sys);
     c.sys.step();
     c.servo->update(c.sys);
     if (c.sys.time() > t_end - window) {

@@ -1,13 +1,45 @@
-// [back_pressure]: an axial back pressure at the discharge end of the extruder scene, as a
-// pressure zone just upstream of the open discharge (dem/boundaries/back_pressure.hpp,
-// docs/coupling.md §2): the pellets in the zone share the force -P A, so the bed upstream feels
-// a mean axial stress of about P while pellets still leave through the discharge.
+// [back_pressure]: an axial back pressure at the discharge end of the extruder scene
+// (docs/coupling.md §2): by default a stress-controlled plate past the screw's tip acting through
+// contacts (coupling/back_pressure_wall.hpp), or a pressure zone of body forces just upstream of
+// the open discharge (dem/boundaries/back_pressure.hpp). Also the stiffness check: the contact
+// spring must carry the largest pressure the case states at a small overlap.
 #include <fmt/format.h>
 
 #include "coupling/case/case.hpp"
 #include "coupling/case/schema.hpp"
+#include "coupling/dry_run.hpp"
 
 namespace fz::coupling {
+
+// The spring must carry the largest pressure the case will see with a small static overlap:
+// δ/d = π P d / (k Z φ) (Love–Weber, coupling/dry_run.hpp: Z = 6, φ = 0.55) at P =
+// back_pressure.max_pressure (left out: back_pressure.pressure), at most back_pressure.max_overlap.
+// Past that, packing and coordination are those of the spring, not of rigid pellets
+// (docs/coupling.md §2.3).
+static void check_stiffness(const Case& c, std::vector<std::string>& errors) {
+  if (!c.has("contact.stiffness") || !c.has("particles.diameter") ||
+      !c.has("back_pressure.pressure"))
+    return;
+  const bool stated = c.has("back_pressure.max_pressure");
+  const double P = stated ? c.real("back_pressure.max_pressure") : c.real("back_pressure.pressure");
+  const double k = c.real("contact.stiffness"), d = c.real("particles.diameter");
+  const double bound = c.real("back_pressure.max_overlap");
+  const double overlap = static_overlap_fraction(P, d, k);
+  if (overlap <= bound) return;
+  const double k_needed = static_overlap_fraction(P, d, 1.0) / bound;
+  errors.push_back(fmt::format(
+      "{}: contact.stiffness = {} N/m ({}) cannot carry {} = {} Pa: the static overlap would be "
+      "{:.3g} % of particles.diameter = {} m (pi P d / (k Z phi), Z = 6, phi = 0.55), above "
+      "back_pressure.max_overlap = {:.3g} %. Raise contact.stiffness to at least {:.4g} N/m (and "
+      "shrink run.dt as k^-1/2), or lower {}, or allow a larger back_pressure.max_overlap "
+      "(allowed range (0, 0.5]) (docs/coupling.md §2.3)",
+      c.where(stated ? "back_pressure.max_pressure" : "back_pressure.pressure"), k,
+      c.where("contact.stiffness"),
+      stated ? "back_pressure.max_pressure" : "back_pressure.pressure (the largest pressure; "
+                                              "back_pressure.max_pressure left out)",
+      P, 100 * overlap, d, 100 * bound, k_needed,
+      stated ? "back_pressure.max_pressure" : "back_pressure.pressure"));
+}
 
 // The zone sits in front of an open discharge of a screw, and fits inside it.
 static void check_back_pressure(const Case& c, std::vector<std::string>& errors) {
@@ -30,6 +62,7 @@ static void check_back_pressure(const Case& c, std::vector<std::string>& errors)
                                   : std::string("no [discharge]")));
     return;
   }
+  check_stiffness(c, errors);
   if (!c.has("back_pressure.zone_length") || !c.has("screw.length")) return;
   const double ell = c.real("back_pressure.zone_length"), len = c.real("screw.length");
   if (!(ell < len))
@@ -49,10 +82,12 @@ SectionSpec back_pressure_section() {
   return {
       .name = "back_pressure",
       .optional = true,
-      .doc = "Axial back pressure at the open discharge of the extruder scene: the pellets in a "
-             "zone of length zone_length upstream of x = screw.length share the force -P A "
-             "(A the channel's free axial area). Needs [screw] with [discharge] type = \"open\". "
-             "docs/coupling.md.",
+      .doc = "Axial back pressure at the open discharge of the extruder scene. boundary = "
+             "\"wall\" (default): a plate past the screw's tip whose position follows a force "
+             "controller holding P A (A the annulus), a relief valve through whose gap the "
+             "pellets leave; \"zone\": the pellets in a zone of length zone_length upstream of "
+             "x = screw.length share the body force -P A. Needs [screw] with [discharge] type = "
+             "\"open\". The contact spring must carry max_pressure. docs/coupling.md §2.",
       .keys =
           {
               {"back_pressure.pressure", ValueType::Real, "Pa", std::nullopt,
@@ -67,6 +102,63 @@ SectionSpec back_pressure_section() {
                       "out: 4 particles.diameter). A few pellet diameters, so that it holds many "
                       "pellets.",
                .optional = true},
+              {"back_pressure.boundary", ValueType::String, "-", std::string("wall"),
+               Range::one_of({"wall", "zone"}),
+               "How the pressure acts: \"wall\", a stress-controlled plate past the tip acting "
+               "through contacts (the throughput is what leaves through its gap); \"zone\", "
+               "body forces on the pellets of the last zone_length (the earlier model, kept for "
+               "comparison: it does not compact the bed, docs/coupling.md §2.2)."},
+              {.key = "back_pressure.max_pressure",
+               .type = ValueType::Real,
+               .unit = "Pa",
+               .range = Range::closed(0, 1e9),
+               .doc = "The largest pressure the run will see (left out: pressure). The case is "
+                      "refused when contact.stiffness would overlap by more than max_overlap "
+                      "at it. A two-way run whose plug asks for more should state it.",
+               .optional = true},
+              {"back_pressure.max_overlap", ValueType::Real, "1", 0.01, Range::open_closed(0, 0.5),
+               "Bound on the static overlap pi P d / (k Z phi) over particles.diameter at "
+               "max_pressure (Z = 6, phi = 0.55): 1 % keeps packing and coordination those of "
+               "rigid pellets."},
+              {.key = "back_pressure.gain",
+               .type = ValueType::Real,
+               .unit = "m/s",
+               .def = 0.2,
+               .range = Range::open_closed(0, 100),
+               .doc = "Plate controller: speed per unit relative force error, k_p in u' = k_p e "
+                      "+ k_i int e dt, e = (F - P A) / (P A). Settles in about P A / (K_b k_p), "
+                      "K_b the bed's stiffness.",
+               .only_when = Condition{"boundary", {"wall"}}},
+              {.key = "back_pressure.integral_gain",
+               .type = ValueType::Real,
+               .unit = "m/s^2",
+               .def = 20.0,
+               .range = Range::closed(0, 1e5),
+               .doc = "Plate controller: k_i (removes the lag behind a bed that moves steadily).",
+               .only_when = Condition{"boundary", {"wall"}}},
+              {.key = "back_pressure.max_speed",
+               .type = ValueType::Real,
+               .unit = "m/s",
+               .def = 0.05,
+               .range = Range::open_closed(0, 10),
+               .doc = "Plate controller: speed cap.",
+               .only_when = Condition{"boundary", {"wall"}}},
+              {.key = "back_pressure.max_opening",
+               .type = ValueType::Real,
+               .unit = "m",
+               .range = Range::above(0),
+               .doc = "Widest gap between the screw's tip and the plate (left out: 4 "
+                      "particles.diameter; the closest is 1 diameter). A plate held there is wide open: the screw cannot "
+                      "push P A (summary: back_pressure.wide_open_fraction).",
+               .only_when = Condition{"boundary", {"wall"}},
+               .optional = true},
+              {.key = "back_pressure.plate_friction",
+               .type = ValueType::Real,
+               .unit = "1",
+               .def = 0.28,
+               .range = Range::closed(0, 10),
+               .doc = "Pellet-plate friction coefficient (default: the seed's barrel).",
+               .only_when = Condition{"boundary", {"wall"}}},
               {"back_pressure.ramp_time", ValueType::Real, "s", 0.1, Range::closed(0, 1e3),
                "P rises linearly from 0 (or from the previous value) over this time, so that the "
                "bed is not hit by a shock (0: at once)."},
