@@ -4,7 +4,7 @@
 # `feedzone run --resume`), and checks that every trial ends with the uninterrupted run's
 # state_hash and the same summary.json in every key but the timings.
 #   scripts/soak_resume.sh [TRIALS] [KILLS] [SEED]     (defaults 10 2 1)
-# Environment: FEEDZONE (default build/feedzone), CASE (default cases/demo.toml), SETS (the
+# Environment: FEEDZONE (default build/feedzone), CASE (default cases/filling-demo.toml), SETS (the
 # overrides, default a 0.4 s demo with checkpoints every 0.02 s), WORK (default a temp folder).
 # A stop counts only when it stopped the run (exit 130 or 137); one that came after the run had
 # finished is counted apart.
@@ -14,7 +14,7 @@ TRIALS=${1:-10}
 KILLS=${2:-2}
 SEED=${3:-1}
 FEEDZONE=$(realpath "${FEEDZONE:-build/feedzone}")
-CASE=$(realpath "${CASE:-cases/demo.toml}")
+CASE=$(realpath "${CASE:-cases/filling-demo.toml}")
 SETS=${SETS:---set run.duration=0.4 --set output.checkpoint_interval=0.02 --set output.plots=false}
 WORK=${WORK:-$(mktemp -d /tmp/feedzone-soak.XXXXXX)}
 mkdir -p "$WORK"

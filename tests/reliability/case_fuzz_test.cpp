@@ -41,7 +41,7 @@ std::vector<Base> bases() {
   const fs::path src(FZ_SOURCE_DIR);
   std::vector<Base> b;
   for (const char* f : {"cases/seed/feed-section.toml", "cases/seed/prefill.toml",
-                        "cases/seed/plug-table2.toml", "cases/demo.toml"})
+                        "cases/seed/plug-table2.toml", "cases/filling-demo.toml"})
     b.push_back({f, slurp(src / f)});
   b.push_back({"box", std::string(test::base_case()) +
                           "[[walls]]\ntype = \"cylinder_inside\"\npoint = [0.05, 0.05, 0]\n"

@@ -31,7 +31,7 @@ using test::TempDir;
 using namespace std::chrono_literals;
 
 const fs::path kExe = fs::path(FZ_BINARY_DIR) / "feedzone";
-const fs::path kDemo = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+const fs::path kDemo = fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
 
 using test::slurp;
 using Result = test::ProgramResult;

@@ -196,7 +196,7 @@ TEST(Checkpoint, StoppedAndResumedRunEqualsUninterruptedBitForBit) {
 // it ends as the uninterrupted run, feed count and screw turns included.
 TEST(Checkpoint, ExtruderRunStoppedAndResumedEqualsUninterrupted) {
   TempDir tmp;
-  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
   const std::vector<std::string> sets{"run.duration=0.03", "run.dt=1e-5", "run.progress_interval=0.01",
                                       "output.checkpoint_interval=0.0117",
                                       "output.observe_every_deg=9"};
@@ -337,7 +337,7 @@ TEST(Checkpoint, FromRefusesAnotherLawOrWallCountAndResumeRefusesAFinishedRun) {
 TEST(Checkpoint, FromRefusesAnotherScrewOrHopperByKey) {
   ASSERT_TRUE(have_binary()) << "build/feedzone missing: the test target depends on feedzone";
   TempDir tmp;
-  const std::string demo = (fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml").string();
+  const std::string demo = (fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml").string();
   Result r = feedzone(tmp, "run " + demo +
                                " --set run.duration=0.002 --set output.plots=false --out first");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -372,7 +372,7 @@ TEST(Checkpoint, FromRefusesAnotherScrewOrHopperByKey) {
 // window on the first: two whole intervals in the window.
 TEST(Checkpoint, ObservationsFallOnWholeIntervalsAndTheWindowOpensOnOne) {
   TempDir tmp;
-  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
   const Case c = Case::load(case_file, {"run.duration=0.45", "output.plots=false",
                                         "output.average_start_fraction=0.3333333333333333",
                                         "output.flow_section_LD=1.0"});

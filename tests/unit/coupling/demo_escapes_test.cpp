@@ -1,4 +1,4 @@
-// The quick-start case, cases/demo.toml, run to its end (1.2 s, two screw turns) at one and two
+// The quick-start case, cases/filling-demo.toml, run to its end (1.2 s, two screw turns) at one and two
 // threads and three seeds: no pellet escapes through a wall, the ledger balances, all 3,000
 // pellets go in. Before the bounding walls were made one-sided and the hopper throat closed above
 // its fed part, the two-thread run of seed 1 stopped at t = 1.163 s: a pellet thrown out of a pinch
@@ -39,7 +39,7 @@ TEST_P(DemoEscapes, RunsToTheEndWithNoEscapes) {
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
   if (!fs::exists(exe)) GTEST_SKIP() << "needs the feedzone binary (build the feedzone target)";
   test::TempDir tmp;
-  const fs::path file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const fs::path file = fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
   const fs::path out = tmp.path() / "demo";
   const std::string cmd = fmt::format(
       "OMP_WAIT_POLICY=PASSIVE '{}' run '{}' --out '{}' --threads {} --set run.seed={} "

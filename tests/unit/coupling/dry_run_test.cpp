@@ -23,7 +23,7 @@ TEST(DryRun, StaticOverlapIsExactOnASimpleCubicLattice) {
 }
 
 TEST(DryRun, TheDemoPlanFollowsFromItsCase) {
-  const auto file = std::filesystem::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const auto file = std::filesystem::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
   const Case c = Case::load(file);
   const DemScene scene = build_dem_scene(c);
   const DryRun r = plan_run(c, scene);

@@ -27,7 +27,7 @@ using test::slurp;
 TEST(FeedLevel, TheCaseLevelPlacesTheBatchInTheLayerBelowItAndCapsItAtTheFraction) {
   TempDir tmp;
   // The demo with its [feed] made a level feed, 40 mm above the barrel's top.
-  std::string demo = slurp(fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml");
+  std::string demo = slurp(fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml");
   const std::string quarter = "mode = \"per_quarter_turn\"\nper_quarter_turn = 840.0\n";
   const auto at = demo.find(quarter);
   ASSERT_NE(at, std::string::npos);

@@ -303,3 +303,33 @@ TEST(CouplingCase, CrossChecksNameTheKeyAndTheAllowedRange) {
 
 }  // namespace
 }  // namespace fz::coupling
+
+namespace fz::coupling {
+namespace {
+
+// The stiffness check: delta/d = pi P d / (k Z phi), Z = 6, phi = 0.55. The seed's k1 = 375 N/m
+// carries 1 kPa at 0.762 % of d; 10 kPa would be 7.62 %, and k = 2856 N/m is the least that keeps
+// 1 %. A case that states more is refused at the key that states the pressure, with the numbers
+// and the keys to change; a stiffer spring or a bound the case sets is accepted.
+TEST(StiffnessCheck, RefusesAPressureTheSpringCannotCarryWithTheNumbers) {
+  std::string ten = coupled_case();
+  ten.replace(ten.find("[back_pressure]\npressure = 1000.0"), 34, "[back_pressure]\npressure = 10000.0");
+  expect_refused(ten, "pressure = 10000.0",
+                 {"contact.stiffness = 375 N/m", "back_pressure.pressure", "10000 Pa",
+                  "7.62 %", "back_pressure.max_overlap = 1 %", "at least 2856 N/m"});
+  // The largest pressure, stated apart from the first iteration's.
+  expect_refused(coupled_case("", "max_pressure = 5.0e4\n"), "max_pressure = 5.0e4",
+                 {"back_pressure.max_pressure = 50000 Pa", "38.1 %", "at least 1.428e+04 N/m"});
+  TempDir tmp;
+  // Accepted: the bound the case sets, or the stiffness the pressure needs.
+  std::string stiff = ten;
+  stiff.replace(stiff.find("stiffness = 375"), 15, "stiffness = 2900");
+  EXPECT_NO_THROW(Case::load(tmp.write("b.toml", stiff)));
+  std::string bound = ten + "";
+  bound.replace(bound.find("[back_pressure]\n"), 16, "[back_pressure]\nmax_overlap = 0.08\n");
+  EXPECT_NO_THROW(Case::load(tmp.write("c.toml", bound)));
+  EXPECT_EQ(Case::load(tmp.write("d.toml", coupled_case())).text("back_pressure.boundary"), "wall");
+}
+
+}  // namespace
+}  // namespace fz::coupling

@@ -140,7 +140,7 @@ TEST(Summary, OrderedFlatObjectWrittenAtomically) {
   ledger.set("inserted", 2000).set("in_domain", 1990).set("discharged", std::size_t{10});
   Summary s;
   s.set("feedzone_version", "0.1.0")
-      .set("case", std::string("cases/demo.toml"))
+      .set("case", std::string("cases/filling-demo.toml"))
       .set("threads", 2)
       .set("simulated_seconds", 0.5)
       .set("converged", true)

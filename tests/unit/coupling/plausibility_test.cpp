@@ -10,7 +10,7 @@ namespace fz::coupling {
 namespace {
 
 std::vector<std::string> warnings_for(const std::vector<std::string>& sets) {
-  const auto demo = std::filesystem::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const auto demo = std::filesystem::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
   return unit_slip_warnings(Case::load(demo, sets));
 }
 

@@ -331,7 +331,7 @@ TEST(PlugCommand, SchemaErrorsNameFileLineAndKey) {
 }
 
 TEST(PlugCommand, DemCaseIsRefusedNamingTheMissingSections) {
-  expect_refused(slurp(fs::path(FZ_SOURCE_DIR) / "cases/demo.toml"),
+  expect_refused(slurp(fs::path(FZ_SOURCE_DIR) / "cases/filling-demo.toml"),
                  {"missing [plug], [plug_geometry], [plug_operation], [plug_friction], "
                   "[plug_bulk_density]: feedzone plug needs"});
 }
@@ -342,7 +342,7 @@ TEST(PlugCommand, PlugAndDemCasesBothValidateAgainstTheOneSchema) {
   EXPECT_FALSE(plug.declared("particles"));
   EXPECT_FALSE(plug.has("plug.mass_flow"));  // optional key left out: no value
   EXPECT_EQ(plug.real("plug.pressure_out"), 1e5);
-  const Case dem = Case::load(fs::path(FZ_SOURCE_DIR) / "cases/demo.toml");
+  const Case dem = Case::load(fs::path(FZ_SOURCE_DIR) / "cases/filling-demo.toml");
   EXPECT_FALSE(dem.declared("plug"));
   EXPECT_FALSE(dem.has("plug.model"));
   // A DEM run of the plug-only case names the DEM sections it lacks.

@@ -32,7 +32,7 @@ constexpr auto feedzone = test::run_feedzone;
 constexpr double kD = 0.003, kRho = 945.0, kG = 9.81;
 constexpr int kCount = 60;
 
-// The demo (cases/demo.toml) made a pre-fill of kCount pellets.
+// The demo (cases/filling-demo.toml) made a pre-fill of kCount pellets.
 std::string tiny_prefill(double duration) {
   return "[run]\nmax_overlap_fraction = 0.5\nduration = " + std::to_string(duration) +
          "\ndt = 2e-5\nseed = 1\nprogress_interval = 0.05\n"

@@ -180,7 +180,7 @@ TEST(RunProgram, ScrewTorqueOpposesTheRotationAndTheDrivePowerIsPositive) {
 // (100/60) x (0.03 - 0.01) turns each and feed the same count, and the second adds to the ledger.
 TEST(RunProgram, FromContinuesTheStateAndRestartsTheScheduleFeedAndTurns) {
   TempDir tmp;
-  std::string demo = slurp(fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml");
+  std::string demo = slurp(fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml");
   const auto at = demo.find("rpm = 100.0");
   ASSERT_NE(at, std::string::npos);
   demo.replace(at, 11, "rpm_time = [0.0, 0.02]\nrpm_value = [0.0, 100.0]");

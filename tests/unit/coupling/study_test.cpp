@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
 
-const fs::path kDemo = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+const fs::path kDemo = fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -35,7 +35,7 @@ std::string slurp(const fs::path& p) {
 fs::path demo_at_1e5(const TempDir& tmp) {
   std::string text = slurp(kDemo);
   const auto at = text.find("\ndt = 2e-5");
-  EXPECT_NE(at, std::string::npos) << "cases/demo.toml no longer has dt = 2e-5";
+  EXPECT_NE(at, std::string::npos) << "cases/filling-demo.toml no longer has dt = 2e-5";
   if (at != std::string::npos) text.replace(at, 11, "\ndt = 1e-5");
   return tmp.write("demo.toml", text);
 }

@@ -63,7 +63,7 @@ bool is_documented(const std::string& key, const std::set<std::string>& names) {
 
 TEST(SummaryKeysDoc, EveryKeyOfAnExtruderRunIsInDocsSummary) {
   test::TempDir tmp;
-  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "demo.toml";
+  const fs::path case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "filling-demo.toml";
   const Case c = Case::load(case_file, {"run.duration=0.3", "output.plots=false"});
   RunOptions opt;
   opt.out_dir = tmp.path() / "run";
@@ -75,6 +75,40 @@ TEST(SummaryKeysDoc, EveryKeyOfAnExtruderRunIsInDocsSummary) {
   std::vector<std::string> keys;
   key_paths(s, "", keys);
   ASSERT_GT(keys.size(), 50u);
+  const auto names = documented_keys(fs::path(FZ_SOURCE_DIR) / "docs" / "summary.md");
+  for (const auto& k : keys) EXPECT_TRUE(is_documented(k, names)) << k << " is not in docs/summary.md";
+}
+
+}  // namespace
+}  // namespace fz::coupling
+
+namespace fz::coupling {
+namespace {
+
+// The back-pressure wall's keys (summary.json "back_pressure", docs/summary.md): a one-lead
+// channel half filled, 20 ms at 100 rpm against the plate.
+TEST(SummaryKeysDoc, EveryKeyOfTheBackPressureWallIsInDocsSummary) {
+  test::TempDir tmp;
+  const auto file = tmp.write(
+      "bp.toml",
+      "[run]\nduration = 0.02\ndt = 4e-5\n[particles]\ndiameter = 0.003\ndensity = 945\n"
+      "[contact]\nstiffness = 375\nrestitution = 0.5\n[barrel]\ndiameter = 0.0508\n"
+      "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
+      "length = 0.0508\n[kinematics]\nrpm = 100\n[fill]\nmethod = \"lattice\"\n"
+      "degree_of_fill = 0.5\nsettle_time = 0.01\n[discharge]\ntype = \"open\"\n"
+      "[back_pressure]\npressure = 500\nramp_time = 0.005\n[output]\nplots = false\n"
+      "flow_section_LD = 0.5\nacross_LD = 0.5\n");
+  RunOptions opt;
+  opt.out_dir = tmp.path() / "run";
+  opt.threads = 1;
+  opt.case_path = file.string();
+  ASSERT_EQ(run_case(Case::load(file), opt), 0);
+  std::ifstream in(opt.out_dir / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  ASSERT_EQ(s["back_pressure"]["boundary"], "wall");
+  std::vector<std::string> keys;
+  key_paths(s["back_pressure"], "back_pressure", keys);
+  ASSERT_GT(keys.size(), 15u);
   const auto names = documented_keys(fs::path(FZ_SOURCE_DIR) / "docs" / "summary.md");
   for (const auto& k : keys) EXPECT_TRUE(is_documented(k, names)) << k << " is not in docs/summary.md";
 }

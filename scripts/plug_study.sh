@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The back-pressure study of docs/coupling.md §6 (reduced): the coupled demo case (cases/demo.toml:
+# the seed's channel over three turns, filled to 90 %, 100 rpm, the stress-controlled plate past
+# the tip) at back pressures from 1 kPa up, each with the contact stiffness it needs (static
+# overlap <= 1 % of d, the stiffness check: k1 >= pi P d / (0.01 x 6 x 0.55)) and the time step
+# scaled with it (dt = 4e-5 s x sqrt(375 / k1): the stable limit goes as k2^-1/2, k2 = k1 / e^2).
+# Resumable: a pressure whose folder has summary.json is skipped; a stopped run is resumed.
+# Usage: scripts/plug_study.sh [OUT_DIR] [PRESSURES...]   (default results/plug-study 1000 3000 10000 30000 100000)
+# Then: python3 scripts/plug_study_report.py OUT_DIR   -> OUT_DIR/plug_study.md, plug_study.png
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-results/plug-study}
+shift || true
+pressures=("$@")
+[ ${#pressures[@]} -gt 0 ] || pressures=(1000 3000 10000 30000 100000)
+mkdir -p "$out"
+for P in "${pressures[@]}"; do
+  dir="$out/p$P"
+  if [ -f "$dir/summary.json" ]; then echo "plug study: $dir done"; continue; fi
+  read -r k dt < <(python3 -c "
+import math
+P = $P; k = max(375.0, math.pi * P * 0.003 / (0.01 * 6 * 0.55))
+print(f'{k:.6g} {4e-5 * math.sqrt(375.0 / k):.4g}')")
+  echo "plug study: P = $P Pa, contact.stiffness = $k N/m, run.dt = $dt s -> $dir"
+  if [ -d "$dir.partial" ]; then
+    OMP_NUM_THREADS=1 nice build/feedzone run --resume "$dir" --threads 1 || true
+  else
+    OMP_NUM_THREADS=1 nice build/feedzone run cases/demo.toml --out "$dir" --threads 1 \
+      --set back_pressure.pressure="$P" --set contact.stiffness="$k" --set run.dt="$dt" \
+      --set output.plots=false || true
+  fi
+done
