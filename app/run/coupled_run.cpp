@@ -66,14 +66,17 @@ CouplingSetup coupling_setup(const Case& c) {
   k.revolutions = static_cast<double>(c.integer("coupling.windows")) *
                   c.real("coupling.window_revolutions");
   // Where to hand over when no plug forms inside the DEM: the zone's upstream face, where the
-  // bed carries the back pressure by construction. Without a zone there is no such place: the
+  // bed carries the back pressure by construction (with the wall: as far upstream of the flights'
+  // end, zone_length, left out 4 d; the plate is past the end). Without a zone there is no such place: the
   // run reports "none inside the DEM domain" and solves no plug section.
   if (c.declared("back_pressure")) {
     const auto bp = back_pressure_params(c);
     k.settings.fallback_interface_position = bp.x_end - bp.zone_length;
   }
-  // A persistent plug must hold to the DEM's end: the zone's upstream face, else the screw's end.
-  k.criteria.domain_end = k.settings.fallback_interface_position.value_or(k.dem_end);
+  // A persistent plug must hold to the DEM's end: the zone's upstream face, else (no zone, or the
+  // back-pressure wall, whose plate lies past the flights) the flights' end.
+  const bool zone = c.declared("back_pressure") && c.text("back_pressure.boundary") == "zone";
+  k.criteria.domain_end = zone ? *k.settings.fallback_interface_position : k.dem_end;
   plug_case_from(c, 0.0);  // the [plug*] inputs' own limits, as an InputError now
   return k;
 }

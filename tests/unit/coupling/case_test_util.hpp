@@ -97,13 +97,18 @@ inline std::string insert_after(int n, const std::string& text) {
 // The seed extruder's channel as DEM sections (barrel, screw of `length` m, open discharge) with a
 // back pressure of `pressure` Pa on its last 12 mm, and the plug sections that continue it to
 // 0.2032 m (four leads) against `pressure_out` Pa: the shared part of the coupled-run tests.
-inline std::string seed_channel_coupled(double length, double pressure, double pressure_out) {
+// `boundary`: the body-force zone by default here (the tests of the coupling machinery were
+// measured with it), "wall" for the plate; the seed's spring up to 3 kPa, so the stiffness
+// check's bound is stated (5 % of d).
+inline std::string seed_channel_coupled(double length, double pressure, double pressure_out,
+                                        const std::string& boundary = "zone") {
   return "[barrel]\ndiameter = 0.0508\nfriction = 0.28\n"
          "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
          "length = " + std::to_string(length) + "\nfriction = 0.25\n"
          "[discharge]\ntype = \"open\"\n"
          "[back_pressure]\npressure = " + std::to_string(pressure) +
-         "\nzone_length = 0.012\nramp_time = 0.05\n"
+         "\nzone_length = 0.012\nramp_time = 0.05\nmax_overlap = 0.05\nboundary = \"" +
+         boundary + "\"\n"
          "[plug]\npressure_in = 1.0e3\npressure_out = " + std::to_string(pressure_out) + "\n"
          "[plug_geometry]\nbarrel_diameter = 0.0508\nchannel_depth = 0.01016\nlead = 0.0508\n"
          "flight_width = 0.00508\nflights = 1\nlength = 0.2032\n"

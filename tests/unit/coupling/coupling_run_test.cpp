@@ -35,7 +35,7 @@ using json = nlohmann::json;
 // The seed extruder's channel over two leads with 300 pellets, 100 rpm, a back pressure of
 // `pressure` Pa on the last 12 mm; the plug from the DEM's end to 4 leads against 40 Pa.
 std::string small_case(const std::string& coupling_extra, double pressure = 20.0,
-                       double duration = 0.3) {
+                       double duration = 0.3, const std::string& boundary = "zone") {
   return "[run]\nduration = " + std::to_string(duration) +
          "\ndt = 4e-5\nprogress_interval = 0.1\n"
          "[contact]\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
@@ -43,7 +43,7 @@ std::string small_case(const std::string& coupling_extra, double pressure = 20.0
          "[kinematics]\nrpm = 100.0\n"
          "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
          "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n" +
-         test::seed_channel_coupled(0.1016, pressure, 40.0) +
+         test::seed_channel_coupled(0.1016, pressure, 40.0, boundary) +
          "[coupling]\nwindows = 2\nreference_packing = 0.49\n" +
          (coupling_extra.find("window_revolutions") == std::string::npos
               ? std::string("window_revolutions = 0.1\n")
@@ -291,6 +291,36 @@ TEST(CouplingRun, AStoppedCoupledRunResumesToTheUninterruptedResult) {
   for (const char* k : {"transition", "interface", "plug", "plug_open_discharge", "converged"})
     EXPECT_EQ(res["coupling"][k], ref["coupling"][k]) << "coupling." << k;
   EXPECT_GT(ref["coupling"]["interface"]["mass_flow_kg_per_s"].get<double>(), 0);
+}
+
+// The same with the back-pressure plate (the default boundary): its controller's state (travel,
+// integral, ramp, means, the pellets it let through) goes into the checkpoint and the plate is put
+// back where the lists were built, so the resumed run ends bit for bit as the uninterrupted one.
+TEST(CouplingRun, AStoppedRunWithTheBackPressureWallResumesToTheUninterruptedResult) {
+  TempDir tmp;
+  std::string text = small_case("mode = \"one_way\"\n", 200.0, 0.3, "wall");
+  text.replace(text.find("[output]\n"), 9, "[output]\ncheckpoint_interval = 0.1\n");
+  const Ran whole = run(tmp, "whole", text);
+  ASSERT_EQ(whole.rc, 0);
+  const json& bp = whole.summary["back_pressure"];
+  ASSERT_EQ(bp["boundary"], "wall");
+  EXPECT_GT(bp["steps_averaged"].get<int>(), 0);  // the plate ran, and is reported
+  const auto file = tmp.write("stopped.toml", text);
+  RunOptions opt;
+  opt.out_dir = tmp.path() / "stopped";
+  opt.threads = 1;
+  opt.case_path = file.string();
+  opt.after_checkpoint = [](const dem::System& sys) {
+    throw std::runtime_error("stopped at step " + std::to_string(sys.steps()));
+  };
+  EXPECT_THROW(run_case(Case::load(file), opt), std::runtime_error);
+  RunOptions resume;
+  resume.threads = 1;
+  ASSERT_EQ(resume_run(opt.out_dir, resume), 0);
+  std::ifstream in(opt.out_dir / "summary.json");
+  const json res = json::parse(in);
+  for (const char* k : {"state_hash", "steps", "mass_flow_kg_per_h", "back_pressure", "ledger"})
+    EXPECT_EQ(res[k], whole.summary[k]) << k;
 }
 
 // Found after the DEM run: a failed run (exit 1, its results in DIR.partial), not exit 2, which
