@@ -2,7 +2,7 @@
 # The back-pressure study of docs/coupling.md §6 (reduced): the coupled demo case (cases/demo.toml:
 # the seed's channel over three turns, filled to 90 %, 100 rpm, the stress-controlled plate past
 # the tip) at back pressures from 1 kPa up, each with the contact stiffness it needs (static
-# overlap <= 1 % of d, the stiffness check: k1 >= pi P d / (0.01 x 6 x 0.55)) and the time step
+# overlap <= 1 % of d, the stiffness check: k1 >= pi P d / (0.01 x 6 x 0.55), 1 % above it) and the time step
 # scaled with it (dt = 4e-5 s x sqrt(375 / k1): the stable limit goes as k2^-1/2, k2 = k1 / e^2).
 # Resumable: a pressure whose folder has summary.json is skipped; a stopped run is resumed.
 # Usage: scripts/plug_study.sh [OUT_DIR] [PRESSURES...]   (default results/plug-study 1000 3000 10000 30000 100000)
@@ -19,7 +19,7 @@ for P in "${pressures[@]}"; do
   if [ -f "$dir/summary.json" ]; then echo "plug study: $dir done"; continue; fi
   read -r k dt < <(python3 -c "
 import math
-P = $P; k = max(375.0, math.pi * P * 0.003 / (0.01 * 6 * 0.55))
+P = $P; k = max(375.0, math.ceil(1.01 * math.pi * P * 0.003 / (0.01 * 6 * 0.55)))
 print(f'{k:.6g} {4e-5 * math.sqrt(375.0 / k):.4g}')")
   echo "plug study: P = $P Pa, contact.stiffness = $k N/m, run.dt = $dt s -> $dir"
   if [ -d "$dir.partial" ]; then
