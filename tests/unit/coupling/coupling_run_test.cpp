@@ -260,15 +260,8 @@ TEST(CouplingRun, TwoWayWithUnitTolerancesStopsAtTheSecondRunWithTheResidualsAsD
                    std::max(0.0, 20.0 + 0.5 * (h0["plug_pressure_Pa"].get<double>() - 20.0)));
 }
 
-// A coupled run stopped after a checkpoint and resumed ends with the uninterrupted run's hand-off:
-// the observers' windows, the detector's result and the plug section come out the same, bit for
-// bit (docs/checkpoint.md: equal in every key but the timings).
-TEST(CouplingRun, AStoppedCoupledRunResumesToTheUninterruptedResult) {
-  TempDir tmp;
-  std::string text = small_case("mode = \"one_way\"\n");
-  text.replace(text.find("[output]\n"), 9, "[output]\ncheckpoint_interval = 0.1\n");
-  const Ran whole = run(tmp, "whole", text);
-  ASSERT_EQ(whole.rc, 0);
+// The case `text` run, stopped at its first checkpoint and resumed: the resumed run's summary.
+json stopped_and_resumed(const TempDir& tmp, const std::string& text) {
   const auto file = tmp.write("stopped.toml", text);
   RunOptions opt;
   opt.out_dir = tmp.path() / "stopped";
@@ -280,9 +273,21 @@ TEST(CouplingRun, AStoppedCoupledRunResumesToTheUninterruptedResult) {
   EXPECT_THROW(run_case(Case::load(file), opt), std::runtime_error);
   RunOptions resume;
   resume.threads = 1;
-  ASSERT_EQ(resume_run(opt.out_dir, resume), 0);
+  EXPECT_EQ(resume_run(opt.out_dir, resume), 0);
   std::ifstream in(opt.out_dir / "summary.json");
-  const json res = json::parse(in);
+  return json::parse(in);
+}
+
+// A coupled run stopped after a checkpoint and resumed ends with the uninterrupted run's hand-off:
+// the observers' windows, the detector's result and the plug section come out the same, bit for
+// bit (docs/checkpoint.md: equal in every key but the timings).
+TEST(CouplingRun, AStoppedCoupledRunResumesToTheUninterruptedResult) {
+  TempDir tmp;
+  std::string text = small_case("mode = \"one_way\"\n");
+  text.replace(text.find("[output]\n"), 9, "[output]\ncheckpoint_interval = 0.1\n");
+  const Ran whole = run(tmp, "whole", text);
+  ASSERT_EQ(whole.rc, 0);
+  const json res = stopped_and_resumed(tmp, text);
   const json& ref = whole.summary;
   for (const char* k : {"state_hash", "steps", "mass_flow_kg_per_h", "transition_location_LD",
                         "pressure_at_transition_Pa", "pressure_end_Pa", "coupling_iterations",
@@ -305,20 +310,7 @@ TEST(CouplingRun, AStoppedRunWithTheBackPressureWallResumesToTheUninterruptedRes
   const json& bp = whole.summary["back_pressure"];
   ASSERT_EQ(bp["boundary"], "wall");
   EXPECT_GT(bp["steps_averaged"].get<int>(), 0);  // the plate ran, and is reported
-  const auto file = tmp.write("stopped.toml", text);
-  RunOptions opt;
-  opt.out_dir = tmp.path() / "stopped";
-  opt.threads = 1;
-  opt.case_path = file.string();
-  opt.after_checkpoint = [](const dem::System& sys) {
-    throw std::runtime_error("stopped at step " + std::to_string(sys.steps()));
-  };
-  EXPECT_THROW(run_case(Case::load(file), opt), std::runtime_error);
-  RunOptions resume;
-  resume.threads = 1;
-  ASSERT_EQ(resume_run(opt.out_dir, resume), 0);
-  std::ifstream in(opt.out_dir / "summary.json");
-  const json res = json::parse(in);
+  const json res = stopped_and_resumed(tmp, text);
   for (const char* k : {"state_hash", "steps", "mass_flow_kg_per_h", "back_pressure", "ledger"})
     EXPECT_EQ(res[k], whole.summary[k]) << k;
 }
