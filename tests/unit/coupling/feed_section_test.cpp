@@ -313,7 +313,8 @@ namespace {
 // and the keys to change; a stiffer spring or a bound the case sets is accepted.
 TEST(StiffnessCheck, RefusesAPressureTheSpringCannotCarryWithTheNumbers) {
   std::string ten = coupled_case();
-  ten.replace(ten.find("[back_pressure]\npressure = 1000.0"), 34, "[back_pressure]\npressure = 10000.0");
+  const std::string one = "[back_pressure]\npressure = 1000.0";
+  ten.replace(ten.find(one), one.size(), "[back_pressure]\npressure = 10000.0");
   expect_refused(ten, "pressure = 10000.0",
                  {"contact.stiffness = 375 N/m", "back_pressure.pressure", "10000 Pa",
                   "7.62 %", "back_pressure.max_overlap = 1 %", "at least 2856 N/m"});

@@ -86,7 +86,7 @@ TEST(SummaryKeysDoc, EveryKeyOfAnExtruderRunIsInDocsSummary) {
 namespace fz::coupling {
 namespace {
 
-// The back-pressure wall's keys (summary.json "back_pressure", docs/summary.md): a one-lead
+// The back-pressure wall's keys (summary.json "back_pressure", docs/summary.md): a two-lead
 // channel half filled, 20 ms at 100 rpm against the plate.
 TEST(SummaryKeysDoc, EveryKeyOfTheBackPressureWallIsInDocsSummary) {
   test::TempDir tmp;
@@ -95,10 +95,10 @@ TEST(SummaryKeysDoc, EveryKeyOfTheBackPressureWallIsInDocsSummary) {
       "[run]\nduration = 0.02\ndt = 4e-5\n[particles]\ndiameter = 0.003\ndensity = 945\n"
       "[contact]\nstiffness = 375\nrestitution = 0.5\n[barrel]\ndiameter = 0.0508\n"
       "[screw]\nchannel_depth = 0.01016\nlead = 0.0508\nflight_thickness = 0.00508\n"
-      "length = 0.0508\n[kinematics]\nrpm = 100\n[fill]\nmethod = \"lattice\"\n"
+      "length = 0.1016\n[kinematics]\nrpm = 100\n[fill]\nmethod = \"lattice\"\n"
       "degree_of_fill = 0.5\nsettle_time = 0.01\n[discharge]\ntype = \"open\"\n"
       "[back_pressure]\npressure = 500\nramp_time = 0.005\n[output]\nplots = false\n"
-      "flow_section_LD = 0.5\nacross_LD = 0.5\n");
+      "flow_section_LD = 1.0\nacross_LD = 1.0\n");
   RunOptions opt;
   opt.out_dir = tmp.path() / "run";
   opt.threads = 1;
@@ -108,7 +108,7 @@ TEST(SummaryKeysDoc, EveryKeyOfTheBackPressureWallIsInDocsSummary) {
   const auto s = nlohmann::json::parse(in);
   ASSERT_EQ(s["back_pressure"]["boundary"], "wall");
   std::vector<std::string> keys;
-  key_paths(s["back_pressure"], "back_pressure", keys);
+  key_paths(s["back_pressure"], "back_pressure.", keys);
   ASSERT_GT(keys.size(), 15u);
   const auto names = documented_keys(fs::path(FZ_SOURCE_DIR) / "docs" / "summary.md");
   for (const auto& k : keys) EXPECT_TRUE(is_documented(k, names)) << k << " is not in docs/summary.md";
