@@ -93,6 +93,16 @@ struct BackPressureConfig {
   std::optional<double> zone_length;  // [m]; absent: 4 particles.diameter
   double ramp_time = 0;               // [s]
   fz::dem::BackPressureParams::Share share = fz::dem::BackPressureParams::Share::projected_area;
+  // How the pressure acts: a stress-controlled plate through contacts, or the body-force zone.
+  enum class Boundary { wall, zone } boundary = Boundary::wall;
+  std::optional<double> max_pressure;  // [Pa]; absent: pressure
+  double max_overlap = 0;              // bound on the static overlap / d [-]
+  // The plate's controller (boundary = wall).
+  double gain = 0;                     // k_p [m/s]
+  double integral_gain = 0;            // k_i [m/s^2]
+  double max_speed = 0;                // [m/s]
+  std::optional<double> max_opening;   // [m]; absent: 4 particles.diameter
+  double plate_friction = 0;
 };
 BackPressureConfig read_back_pressure(const Case& c);
 
