@@ -293,6 +293,10 @@ class KernelFor final : public ForceKernel {
     partner_f_.resize(nt);
     partner_t_.resize(nt);
     record_pairs_.resize(nt);
+    batch_.resize(nt);
+    // A local copy of the law: the compiler then knows no store in the loop changes its
+    // parameters and computes their combinations (k1/k2, ...) once, not per contact.
+    const Law law = law_;
     Real max_frac = 0;
 #pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_frac)
     {
@@ -310,76 +314,133 @@ class KernelFor final : public ForceKernel {
       const std::size_t b = n * t / nth, e = n * (t + 1) / nth;
       if (nth == 1)
         for (std::size_t i = 0; i < n; ++i) f[i].setZero(), tq[i].setZero();
-      for (std::size_t i = b; i < e; ++i) {
-        Vec3 fi = mass[i] * g;
-        Vec3 ti = Vec3::Zero();
-        const PosRadius pi = xr[i];
-        const Real ri = pi.r;
-        for (std::uint32_t q = rs[i]; q < rs[i + 1]; ++q) {
-          const std::uint32_t j = pj[q];
-          const PosRadius pjr = xr[j];
-          Vec3 d(pjr.x - pi.x, pjr.y - pi.y, pjr.z - pi.z);
-          if (period > 0) {  // minimum image (|d.x| < 1.5 period between rebuilds)
-            if (d.x() > half_period)
-              d.x() -= period;
-            else if (d.x() < -half_period)
-              d.x() += period;
-          }
-          const Real cut = ri + pjr.r;
-          const Real d2 = d.squaredNorm();
-          if (d2 >= cut * cut) {
-            if (touch[q]) {  // just separated: the contact and its history end
-              hist[q] = History{};
-              touch[q] = 0;
+      // Rows are taken in chunks of about kBatch touching pairs, in three passes per chunk:
+      // geometry (which candidates touch: no data-dependent branch, the touching pairs are
+      // compacted), the law for each touching pair (independent of one another), and the sums in
+      // the order of the pairs. Every sum sees its terms in the same order as a single pass
+      // would, so the forces are the same bit for bit.
+      Batch& chunk = batch_[t];
+      std::size_t row = b;
+      while (row < e) {
+        const std::size_t row0 = row;
+        std::size_t k = 0;
+        for (; row < e && k < kBatch && row - row0 < kBatchRows; ++row) {
+          const PosRadius pi = xr[row];
+          const std::uint32_t q0 = rs[row], q1 = rs[row + 1];
+          chunk.reserve(k + (q1 - q0));
+          for (std::uint32_t q = q0; q < q1; ++q) {
+            const std::uint32_t j = pj[q];
+            const PosRadius pjr = xr[j];
+            Real dx = pjr.x - pi.x;
+            if (period > 0) {  // minimum image (|d.x| < 1.5 period between rebuilds)
+              if (dx > half_period)
+                dx -= period;
+              else if (dx < -half_period)
+                dx += period;
             }
-            continue;
+            const Real dy = pjr.y - pi.y, dz = pjr.z - pi.z;
+            const Real cut = pi.r + pjr.r;
+            const Real d2 = dx * dx + dy * dy + dz * dz;
+            const bool on = d2 < cut * cut;
+            if (!on && touch[q]) hist[q] = History{};  // just separated: the history ends
+            touch[q] = on;
+            PairGeom& g2 = chunk.geom[k];
+            g2.d = Vec3(dx, dy, dz);
+            g2.d2 = d2;
+            g2.cut = cut;
+            g2.q = q;
+            g2.i = static_cast<std::uint32_t>(row);
+            k += on;
           }
-          touch[q] = 1;
-          const Real dist = std::sqrt(d2);
-          ContactState c;
-          c.n = dist > 0 ? Vec3(d * (1 / dist)) : Vec3::UnitZ();
-          c.overlap = cut - dist;
-          if constexpr (Law::uses_mass) c.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
-          c.v_rel = v[j] - v[i] - (ri * w[i] + pjr.r * w[j]).cross(c.n);
-          c.mu = mu;
-          const ContactResult r = law_.evaluate(c, hist[q].law, dt);
-          const Vec3 arm = c.n.cross(r.tangential);  // torque on i = R_i arm, on j = R_j arm
-          fi += r.force;
-          ti += ri * arm;
-          bf[j] -= r.force;
-          bt[j] += pjr.r * arm;
-          if constexpr (Roll::active) {  // a couple: +M on i, -M on j
-            RollingState rs;
-            rs.n = c.n;
-            rs.w_rel = w[i] - w[j];
-            rs.r_eff = ri * pjr.r / (ri + pjr.r);
-            rs.normal = r.normal;
-            rs.mu_r = mu_r;
-            rs.inertia = 1 / (inv_inertia[i] + inv_inertia[j]);
-            const Vec3 m = roll_.torque(rs, hist[q].roll, dt);
-            ti += m;
-            bt[j] -= m;
-          }
-          contacts += r.normal > 0;
-          max_frac = std::max(max_frac, c.overlap / (2 * std::min(ri, pjr.r)));
-          if (record) [[unlikely]] {
-            PairContactRecord pr;
-            pr.i = static_cast<std::uint32_t>(i);
-            pr.j = j;
-            pr.force_on_i = r.force;
-            pr.point = Vec3(pi.x, pi.y, pi.z) + (ri - 0.5 * c.overlap) * c.n;
-            pr.branch = d;
-            pr.overlap = c.overlap;
-            pr.normal = r.normal;
-            rec.push_back(pr);
+          chunk.row_end[row - row0] = static_cast<std::uint32_t>(k);
+        }
+        // The contact states, then the law, pair by pair or (laws with evaluate_batch) in lanes.
+        Batch& cb = chunk;
+        cb.pad(k);
+        for (std::size_t m = 0; m < k; ++m) {
+          const PairGeom& g2 = chunk.geom[m];
+          const std::uint32_t i = g2.i, j = pj[g2.q];
+          const Real ri = xr[i].r, rj = xr[j].r;
+          const Real dist = std::sqrt(g2.d2);
+          const Vec3 nv = dist > 0 ? Vec3(g2.d * (1 / dist)) : Vec3::UnitZ();
+          const Vec3 vr = v[j] - v[i] - (ri * w[i] + rj * w[j]).cross(nv);
+          cb.nx[m] = nv.x(), cb.ny[m] = nv.y(), cb.nz[m] = nv.z();
+          cb.ov[m] = g2.cut - dist;
+          if constexpr (Law::uses_mass) cb.meff[m] = mass[i] * mass[j] / (mass[i] + mass[j]);
+          cb.vx[m] = vr.x(), cb.vy[m] = vr.y(), cb.vz[m] = vr.z();
+          cb.slot[m] = g2.q;
+        }
+        if constexpr (requires(ContactBatch& bb) { law.evaluate_batch(bb, hist, dt); }) {
+          law.evaluate_batch(cb.view(k, mu), hist, dt);
+        } else {
+          for (std::size_t m = 0; m < k; ++m) {
+            ContactState c;
+            c.n = Vec3(cb.nx[m], cb.ny[m], cb.nz[m]);
+            c.overlap = cb.ov[m];
+            if constexpr (Law::uses_mass) c.m_eff = cb.meff[m];
+            c.v_rel = Vec3(cb.vx[m], cb.vy[m], cb.vz[m]);
+            c.mu = mu;
+            const ContactResult r = law.evaluate(c, hist[cb.slot[m]].law, dt);
+            cb.fx[m] = r.force.x(), cb.fy[m] = r.force.y(), cb.fz[m] = r.force.z();
+            cb.tx[m] = r.tangential.x(), cb.ty[m] = r.tangential.y(), cb.tz[m] = r.tangential.z();
+            cb.fn[m] = r.normal;
           }
         }
-        if (nth == 1) {
-          f[i] += fi;
-          tq[i] += ti;
-        } else {
-          f[i] = fi;
-          tq[i] = ti;
+        if constexpr (Roll::active)  // a couple: +M on i, -M on j
+          for (std::size_t m = 0; m < k; ++m) {
+            const std::uint32_t i = chunk.geom[m].i, j = pj[chunk.geom[m].q];
+            const Real ri = xr[i].r, rj = xr[j].r;
+            RollingState rst;
+            rst.n = Vec3(cb.nx[m], cb.ny[m], cb.nz[m]);
+            rst.w_rel = w[i] - w[j];
+            rst.r_eff = ri * rj / (ri + rj);
+            rst.normal = cb.fn[m];
+            rst.mu_r = mu_r;
+            rst.inertia = 1 / (inv_inertia[i] + inv_inertia[j]);
+            cb.roll[m] = roll_.torque(rst, hist[cb.slot[m]].roll, dt);
+          }
+        // The sums, in pair order.
+        std::size_t m = 0;
+        for (std::size_t i = row0; i < row; ++i) {
+          Vec3 fi = mass[i] * g;
+          Vec3 ti = Vec3::Zero();
+          const Real ri = xr[i].r;
+          const std::size_t m1 = chunk.row_end[i - row0];
+          for (; m < m1; ++m) {
+            const std::uint32_t j = pj[chunk.geom[m].q];
+            const Real rj = xr[j].r;
+            const Vec3 nv(cb.nx[m], cb.ny[m], cb.nz[m]);
+            const Vec3 force(cb.fx[m], cb.fy[m], cb.fz[m]);
+            const Vec3 arm = nv.cross(Vec3(cb.tx[m], cb.ty[m], cb.tz[m]));
+            fi += force;
+            ti += ri * arm;
+            bf[j] -= force;
+            bt[j] += rj * arm;
+            if constexpr (Roll::active) {
+              ti += cb.roll[m];
+              bt[j] -= cb.roll[m];
+            }
+            contacts += cb.fn[m] > 0;
+            max_frac = std::max(max_frac, cb.ov[m] / (2 * std::min(ri, rj)));
+            if (record) [[unlikely]] {
+              PairContactRecord pr;
+              pr.i = static_cast<std::uint32_t>(i);
+              pr.j = j;
+              pr.force_on_i = force;
+              pr.point = Vec3(xr[i].x, xr[i].y, xr[i].z) + (ri - 0.5 * cb.ov[m]) * nv;
+              pr.branch = chunk.geom[m].d;
+              pr.overlap = cb.ov[m];
+              pr.normal = cb.fn[m];
+              rec.push_back(pr);
+            }
+          }
+          if (nth == 1) {
+            f[i] += fi;
+            tq[i] += ti;
+          } else {
+            f[i] = fi;
+            tq[i] = ti;
+          }
         }
       }
       if (nth > 1) {
@@ -514,6 +575,45 @@ class KernelFor final : public ForceKernel {
   struct alignas(32) PosRadius {
     Real x, y, z, r;
   };
+  // One thread's chunk of candidate pairs: geometry of the touching ones, the law's results, and
+  // where each row's touching pairs end.
+  static constexpr std::size_t kBatch = 256, kBatchRows = 512;
+  struct PairGeom {
+    Vec3 d;  // x_j - x_i (minimum image)
+    Real d2, cut;
+    std::uint32_t q, i;
+  };
+  struct Batch {
+    std::vector<PairGeom> geom;
+    std::array<std::uint32_t, kBatchRows> row_end{};
+    // The touching pairs' contact states and the law's results, one array per component.
+    std::vector<Real> nx, ny, nz, ov, meff, vx, vy, vz, fx, fy, fz, tx, ty, tz, fn;
+    std::vector<std::uint32_t> slot;
+    std::vector<Vec3> roll;  // rolling couple on i
+    std::vector<Real> scratch;  // the law's working arrays
+    std::size_t stride = 0;
+    void reserve(std::size_t need) {
+      if (geom.size() < need) geom.resize(2 * need);
+    }
+    // Room for k pairs, rounded up to whole lanes; the lanes past k hold zeros.
+    void pad(std::size_t k) {
+      const std::size_t cap = (k + kContactLanes - 1) / kContactLanes * kContactLanes;
+      for (auto* a : {&nx, &ny, &nz, &ov, &meff, &vx, &vy, &vz, &fx, &fy, &fz, &tx, &ty, &tz, &fn}) {
+        if (a->size() < cap) a->resize(cap);
+        std::fill(a->begin() + k, a->begin() + cap, Real(0));
+      }
+      if (slot.size() < cap) slot.resize(cap);
+      if (Roll::active && roll.size() < cap) roll.resize(cap);
+      stride = cap;
+      if (scratch.size() < cap * kContactScratch) scratch.resize(cap * kContactScratch);
+    }
+    ContactBatch view(std::size_t k, Real mu) {
+      return {k, nx.data(), ny.data(), nz.data(), ov.data(), meff.data(), vx.data(), vy.data(),
+              vz.data(), mu, slot.data(), fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
+              tz.data(), fn.data(), stride, scratch.data()};
+    }
+  };
+  std::vector<Batch> batch_;  // per thread
   std::vector<PosRadius> xr_;
   std::vector<std::vector<History>> wall_hist_;
   std::vector<std::vector<int>> wall_patch_;
