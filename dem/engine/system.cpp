@@ -819,7 +819,10 @@ void System::rebuild(bool sort) {
 
 void System::compute_forces() {
   const auto t0 = Clock::now();
-  if (!lists_valid_ || list_.stale(p_, wall_motion_since_build())) rebuild(true);
+  const bool stale = stale_ == Staleness::Unknown ? list_.stale(p_, wall_motion_since_build())
+                                                  : stale_ == Staleness::Stale;
+  stale_ = Staleness::Unknown;
+  if (!lists_valid_ || stale) rebuild(true);
   stats_.neighbour_seconds += seconds_since(t0);
   ContactRecord* rec = nullptr;
   if (record_next_) {
@@ -853,15 +856,23 @@ void System::step() {
   auto t0 = Clock::now();
   const std::size_t n = p_.size();
   const Real half_dt = 0.5 * dt;
-  // Half kick and drift in one pass (one parallel region fewer per step).
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
+  // Half kick, drift and the lists' staleness test (VerletList::stale, the same comparison) in
+  // one pass: two parallel regions fewer per step, so two fewer waits for a descheduled thread.
+  const std::vector<Vec3>& xb = list_.build_positions();
+  const Real lim = 0.5 * list_.skin() - wall_motion_since_build();
+  const Real lim2 = lim * lim;
+  const bool same = lists_valid_ && xb.size() == n;
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
     p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
     p_.x[i] += dt * p_.v[i];
+    if (same) moved |= (p_.x[i] - xb[i]).squaredNorm() > lim2;
   }
+  stale_ = !same || lim <= 0 || moved != 0 ? Staleness::Stale : Staleness::Fresh;
   stats_.integrate_seconds += seconds_since(t0);
-  for (auto& w : walls_) w.motion.angle += w.motion.omega * dt;
   time_ += dt;
   ++steps_;
   stats_.particle_steps += n;

@@ -155,6 +155,8 @@ class System {
   ContactRecord record_;
   bool lists_valid_ = false;
   bool forces_valid_ = false;
+  // Whether the lists are stale, when step() has just tested it during the drift.
+  enum class Staleness { Unknown, Fresh, Stale } stale_ = Staleness::Unknown;
   std::vector<ParticleId> built_ids_;   // id of each index when the lists were built
   std::vector<double> wall_angle_build_;  // wall angles when the lists were built
   std::vector<std::int64_t> id_slot_;   // scratch: id -> old row / slot
