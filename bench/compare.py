@@ -59,7 +59,7 @@ def main():
 
     groups = collections.OrderedDict()
     for r in rows:
-        groups.setdefault((r["scene"], r["law"], r["threads"]), {"feedzone": [], "liggghts": []})[r["code"]].append(r)
+        groups.setdefault((r["scene"], r["law"], r["threads"]), {"feedzone": [], "liggghts": [], "baseline": []})[r["code"]].append(r)
 
     print("| scene | law pair (feedzone / LIGGGHTS) | threads = ranks | steps | runs | feedzone median | feedzone best "
           "| LIGGGHTS median | LIGGGHTS best | ratio of medians | paired ratio median [min–max] |")
@@ -76,6 +76,21 @@ def main():
         print("| %s | %s / %s | %s | %s | %d / %d | %s | %s | %s | %s | %s | %s |" % (
             scene, law, PAIR.get(law, "?"), nt, ",".join(steps), len(fz), len(lg), g(fm), g(max(fz) if fz else None),
             g(lm), g(max(lg) if lg else None), "%.2f" % ratio if ratio else "–", pr))
+    if any(by["baseline"] for by in groups.values()):
+        print()
+        print("Before/after (BASELINE= binary against the measured one, same alternation):")
+        print()
+        print("| scene | law | threads | baseline median | feedzone median | ratio of medians | paired ratio median [min–max] |")
+        print("|---|---|---|---|---|---|---|")
+        for (scene, law, nt), by in groups.items():
+            fz = [float(r["per_core"]) for r in by["feedzone"]]
+            bl = [float(r["per_core"]) for r in by["baseline"]]
+            brep = {r["rep"]: float(r["per_core"]) for r in by["baseline"]}
+            paired = [float(r["per_core"]) / brep[r["rep"]] for r in by["feedzone"] if r["rep"] in brep]
+            fm, bm = med(fz), med(bl)
+            pr = "%.2f [%.2f–%.2f]" % (st.median(paired), min(paired), max(paired)) if paired else "–"
+            print("| %s | %s | %s | %s | %s | %s | %s |" % (scene, law, nt, g(bm), g(fm),
+                  "%.2f" % (fm / bm) if fm and bm else "–", pr))
     print()
     print("Particle-steps/s per core; ratio > 1 means feedzone is faster. hyst = LIGGGHTS `hooke/hysteresis`, "
           "Luding's hysteretic law (k2 grows with the maximum overlap), not Walton–Braun; "

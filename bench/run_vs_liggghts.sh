@@ -16,6 +16,8 @@
 #                                  decks' README figures; the dense bed's cost per step is steady)
 #         BUILD=1                  build build/feedzone first (cmake --build build -j2 --target feedzone)
 #         FEEDZONE=build/feedzone  binary to measure (a snapshot copy is taken, see below)
+#         BASELINE=                another feedzone binary (an earlier build, say) run in the same
+#                                  alternation (order L F B, B F L, ...): before/after in one invocation
 #         LIGGGHTS_DIR=../shared/bench/liggghts   read-only folder holding the decks (outside the
 #                                  repository; the default is relative to the repository's root)
 #         OUT=bench/out            scratch folder (git-ignored)
@@ -51,6 +53,7 @@ FEEDZONE=${FEEDZONE:-build/feedzone}
 LIGGGHTS_DIR=${LIGGGHTS_DIR:-$REPO/../shared/bench/liggghts}
 OUT=${OUT:-bench/out}
 BED_ONLY=${BED_ONLY:-0}
+BASELINE=${BASELINE:-}
 MPIRUN="mpirun --allow-run-as-root"
 
 mkdir -p "$OUT"
@@ -117,6 +120,11 @@ git -C "$REPO" diff --quiet HEAD -- dem coupling plug CMakeLists.txt 2>/dev/null
 [ "$BUILD" = 1 ] || FZ_COMMIT="unknown (BUILD=0; tree now at $FZ_COMMIT)"
 FZ_VERSION=$("$FZ" --version 2>/dev/null | head -1)
 FZ_SHA=$(sha256sum "$FZ" | cut -c1-12)
+FZB="$OUT/baseline.snapshot"
+if [ -n "$BASELINE" ]; then
+  [ -x "$BASELINE" ] || { echo "error: no baseline binary at $BASELINE" >&2; exit 1; }
+  cp "$BASELINE" "$FZB.tmp" && mv "$FZB.tmp" "$FZB"
+fi
 
 # ---- 5. runs ----
 TSV="$OUT/results.tsv"
@@ -126,6 +134,7 @@ printf "end_time\tscene\tlaw\tcode\tmodel\tthreads\trep\tparticles\tsteps\twall_
   echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "host: $(uname -n)  cpu: $(lscpu | sed -n 's/^Model name: *//p')  cores: $(nproc)"
   echo "feedzone: $FZ_VERSION commit $FZ_COMMIT ($FEEDZONE, snapshot $FZ, sha256 $FZ_SHA)"
+  [ -n "$BASELINE" ] && echo "baseline: $BASELINE (snapshot $FZB, sha256 $(sha256sum "$FZB" | cut -c1-12))"
   echo "liggghts: $LIGGGHTS_VERSION  openmpi-bin: $MPI_VERSION"
   echo "steps: fall $FALL_STEPS, dense $DENSE_STEPS  repeats: $REPEATS  threads: $THREADS  scenes: $SCENES  laws: $LAWS"
 } > "$OUT/meta.txt"
@@ -175,7 +184,7 @@ EOF
 }
 
 run_one() {  # code scene law threads rep
-  local code=$1 scene=$2 law=$3 nt=$4 rep=$5 model log cmd res t0 t1 load
+  local code=$1 scene=$2 law=$3 nt=$4 rep=$5 model log cmd res t0 t1 load bin
   model=$(liggghts_model "$law")
   case $scene in fall) STEPS=$FALL_STEPS ;; screw) STEPS=$SCREW_STEPS ;; *) STEPS=$DENSE_STEPS ;; esac
   load=$(cut -d' ' -f1 /proc/loadavg)
@@ -192,8 +201,10 @@ run_one() {  # code scene law threads rep
     res=$(parse_liggghts "$log")
   else
     model=$law
-    log="$OUT/logs/feedzone_${scene}_${law}_t${nt}_r${rep}.log"
-    cmd="$FZ bench $scene --law $law --steps $STEPS --threads $nt"
+    log="$OUT/logs/${code}_${scene}_${law}_t${nt}_r${rep}.log"
+    bin=$FZ
+    [ "$code" = baseline ] && bin=$FZB
+    cmd="$bin bench $scene --law $law --steps $STEPS --threads $nt"
     [ "$scene" = dense ] && cmd="$cmd --bed $BED"
     [ "$scene" = screw ] && cmd="$cmd --bed $LD/screw_pellets.data --warm 5000"
     echo "# [$(date +%H:%M:%S)] load=$load  $cmd"
@@ -219,6 +230,9 @@ for scene in $SCENES; do
     for nt in $THREADS; do
       for rep in $(seq 1 "$REPEATS"); do
         if [ $((rep % 2)) = 1 ]; then order="liggghts feedzone"; else order="feedzone liggghts"; fi
+        if [ -n "$BASELINE" ]; then
+          if [ $((rep % 2)) = 1 ]; then order="$order baseline"; else order="baseline $order"; fi
+        fi
         for code in $order; do run_one "$code" "$scene" "$law" "$nt" "$rep"; done
       done
     done
