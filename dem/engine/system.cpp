@@ -132,6 +132,16 @@ struct ContactHistory {
   }
 };
 
+// Whether the pair loop evaluates the law in lanes (evaluate_batch) or contact by contact: where
+// it measured faster. Walton–Braun's lanes measured 3 % slower on the dense bed (their first pass
+// does not vectorise in GCC 12 and the history is gathered and scattered field by field), so it
+// keeps evaluate(); its evaluate_batch stays tested against evaluate() for a later kernel.
+template <class Law>
+constexpr bool kUseBatch = requires(const Law& l, const ContactBatch& b,
+                                    ContactHistory<Law, NoRolling>* h) { l.evaluate_batch(b, h, 0.0); };
+template <>
+constexpr bool kUseBatch<WaltonBraun> = false;
+
 template <class Law, class Roll>
 class KernelFor final : public ForceKernel {
   using History = ContactHistory<Law, Roll>;
@@ -370,7 +380,7 @@ class KernelFor final : public ForceKernel {
           cb.vx[m] = vr.x(), cb.vy[m] = vr.y(), cb.vz[m] = vr.z();
           cb.slot[m] = g2.q;
         }
-        if constexpr (requires(ContactBatch& bb) { law.evaluate_batch(bb, hist, dt); }) {
+        if constexpr (kUseBatch<Law>) {
           law.evaluate_batch(cb.view(k, mu), hist, dt);
         } else {
           for (std::size_t m = 0; m < k; ++m) {
