@@ -22,5 +22,7 @@ if ((${#missing[@]})); then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# FZ_WERROR=ON (as scripts/test.sh sets it) builds with warnings as errors in the same pass, so the
+# test command compiles the tree once, not twice.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${FZ_WERROR:+-DFZ_WERROR=$FZ_WERROR} >/dev/null
 cmake --build build -j "$jobs"

@@ -5,10 +5,8 @@
 # the sanitizer part (e.g. for a quick local check).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+FZ_WERROR=ON scripts/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DFZ_WERROR=ON >/dev/null
-cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
 
 if [[ "${FZ_SKIP_SANITIZE:-0}" != 1 ]]; then

@@ -181,7 +181,7 @@ struct WaltonBraun {
       const Real dsx = (vx - nx * vn) * dt, dsy = (vy - ny * vn) * dt, dsz = (vz - nz * vn) * dt;
       const bool proj = t_proj > 0;
       const Real dsn = std::sqrt((dsx * dsx + dsy * dsy) + dsz * dsz);
-      const bool early = !proj & ((dsn == 0) | (limit == 0));
+      const bool early = (!proj) & ((dsn == 0) | (limit == 0));
       const Real by = proj ? t_proj : dsn;
       const Real tdx = (proj ? ox : dsx) / by, tdy = (proj ? oy : dsy) / by,
                  tdz = (proj ? oz : dsz) / by;

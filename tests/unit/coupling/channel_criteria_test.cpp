@@ -24,7 +24,7 @@ const ChannelScale kScale{kDb, kLead, 0.0};
 
 AxialProfile profile(double stress_slope = 1) {
   AxialProfile p;
-  p.label = "w";
+  p.label.push_back('w');  // not = "w": GCC 12 misreads that assignment (-Wrestrict)
   for (int i = 0; i < kBins; ++i) {
     const double x = (i + 0.5) * kWidth;
     const bool bed = i >= kStep;
