@@ -51,8 +51,8 @@ TEST(CheckMatchesRun, InsertionFraction) {
 
 TEST(CheckMatchesRun, FlowSectionInsideTheScrew) {
   TempDir tmp;
-  // cases/demo.toml's screw is 4 leads of 50.8 mm = 0.2032 m = 4 L/D: 4.5 L/D lies past its end.
-  const std::string demo = std::string(FZ_SOURCE_DIR) + "/cases/demo.toml";
+  // cases/filling-demo.toml's screw is 4 leads of 50.8 mm = 0.2032 m = 4 L/D: 4.5 L/D lies past its end.
+  const std::string demo = std::string(FZ_SOURCE_DIR) + "/cases/filling-demo.toml";
   expect_same_refusal(tmp, "'" + demo + "' --set output.flow_section_LD=4.5",
                       "output.flow_section_LD = 4.5 puts the flow cross-section at x = 0.2286 m, "
                       "outside the screw (0 .. 0.2032 m)");
@@ -60,7 +60,7 @@ TEST(CheckMatchesRun, FlowSectionInsideTheScrew) {
 
 TEST(CheckMatchesRun, AcrossWindowInsideTheFlights) {
   TempDir tmp;
-  const std::string demo = std::string(FZ_SOURCE_DIR) + "/cases/demo.toml";
+  const std::string demo = std::string(FZ_SOURCE_DIR) + "/cases/filling-demo.toml";
   expect_same_refusal(tmp, "'" + demo + "' --set output.across_LD=0.2",
                       "output.across_LD = 0.2 puts the across-channel window at x = 0.01016 m");
 }
