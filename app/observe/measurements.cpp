@@ -193,6 +193,7 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   turn.ds = 2 * kPi;
   per_turn_.emplace(*frame_, turn);
   turns_ = per_turn_->bins();
+  channel_.emplace(k, *frame_, *per_turn_);
 
   dem::AcrossChannelBins across;
   across.x_position = o.across_LD * barrel_diameter_;
@@ -380,6 +381,7 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
     const auto& pk = d.column("packing_fraction").values;
     for (std::size_t k = 0; k < turns_; ++k) packing_by_turn_.push_back(k < pk.size() ? pk[k] : 0.0);
     if (in_window) {
+      channel_->observe(p, omega, pk);
       along_->observe(obs);
       across_->observe(obs);
       if (window_obs_ > 0) {
@@ -442,6 +444,7 @@ std::vector<Table> Measurements::tables() const {
                                 "averaged over the window at output.across_LD"));
 
   if (!windows_.empty()) out.push_back(window_mean_table());
+  if (channel_) out.push_back(channel_->by_turn_table());
 
   if (!coord_start_.empty()) {
     Table c;
@@ -662,6 +665,7 @@ void Measurements::restart_averaging(double t) {
   if (across_) across_->reset();
   std::fill(coord_window_.begin(), coord_window_.end(), 0.0);
   coord_window_n_ = 0;
+  if (channel_) channel_->reset();
   window_open_ = false;
   windows_.clear();
   window_now_.reset();
@@ -799,6 +803,11 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
     }
     s.set("packing_fraction_mean", vv > 0 ? sv / vv : 0.0);
   }
+  if (channel_) {
+    const auto along = along_ && along_->observations() > 0 ? along_->result() : dem::ProfileData{};
+    channel_->summarize(s, along.bins ? &along : nullptr,
+                        flow_ ? flow_->position() : std::nan(""), sys.particles());
+  }
   if (window_obs_ > 0) {
     Summary w;
     w.set("complete", windows_.size());
@@ -834,6 +843,7 @@ void Measurements::save(CheckpointMeta& m) const {
   if (along_) m.arrays["obs.along"] = along_->save_sums();
   if (across_) m.arrays["obs.across"] = across_->save_sums();
   m.reals["obs.window_start_s"] = window_start_;
+  if (channel_) channel_->save(m);
   if (window_obs_ > 0) {
     // Per window (complete ones, then the one being filled): time, mass, turns at the first and
     // last observation; the profiles' sums under their own names.
@@ -901,6 +911,7 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
   coord_window_ = array("obs.coord_window");
   if (along_) along_->load_sums(array("obs.along"));
   if (across_) across_->load_sums(array("obs.across"));
+  if (channel_) channel_->restore(m);
   if (const auto it = m.reals.find("obs.window_start_s"); it != m.reals.end())
     window_start_ = it->second;
   windows_.clear();

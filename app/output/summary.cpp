@@ -29,6 +29,11 @@ Summary& Summary::set(const std::string& key, const Summary& nested) {
   return *this;
 }
 
+Summary& Summary::set(const std::string& key, const std::vector<double>& values) {
+  j_[key] = values;
+  return *this;
+}
+
 void Summary::write(const std::filesystem::path& path) const {
   const std::filesystem::path tmp =
       path.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));

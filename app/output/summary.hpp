@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace fz::coupling {
 
@@ -18,6 +19,7 @@ class Summary {
   Summary& set(const std::string& key, const std::string& value);
   Summary& set(const std::string& key, const char* value);
   Summary& set(const std::string& key, const Summary& nested);  // a nested object, copied
+  Summary& set(const std::string& key, const std::vector<double>& values);  // an array (NaN: null)
   template <std::integral T>
   requires(!std::same_as<T, bool>) Summary& set(const std::string& key, T value) {
     j_[key] = static_cast<std::int64_t>(value);
