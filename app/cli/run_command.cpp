@@ -5,6 +5,7 @@
 #include "app/cli/command.hpp"
 #include "app/config/case.hpp"
 #include "app/output/output_dir.hpp"
+#include "app/output/run_log.hpp"
 #include "app/run/checkpointing.hpp"
 #include "app/run/run_case.hpp"
 
@@ -29,6 +30,9 @@ void declare_run(CLI::App& sub, CommandArgs& a) {
       ->type_name("DIR");
 }
 int run_run(const CommandArgs& a) {
+  // DIR/log.txt: what the run printed, from its first warning on (kept for a run that started:
+  // in DIR, or in DIR.partial/ for one that failed or was stopped; a refusal keeps none).
+  RunLog log;
   RunOptions opt;
   opt.threads = a.threads;
   opt.force = a.force;
@@ -42,7 +46,9 @@ int run_run(const CommandArgs& a) {
       throw InputError({fmt::format(
           "run --resume {} continues the run with its own case and output folder: it takes no {}",
           a.resume, fmt::join(refused, ", "))});
-    return resume_run(a.resume, opt);
+    const int rc = resume_run(a.resume, opt);
+    if (rc != 2) log.keep(rc == 0 ? std::filesystem::path(a.resume) : staging_path(a.resume));
+    return rc;
   }
   if (a.case_file.empty())
     throw InputError({"run needs a CASE file (or --resume DIR to continue a stopped run)"});
@@ -51,7 +57,9 @@ int run_run(const CommandArgs& a) {
   opt.case_path = a.case_file;
   opt.from = a.from;
   OutputDir::check(opt.out_dir, opt.force);  // refuse before any set-up or simulation
-  return run_case(c, opt);
+  const int rc = run_case(c, opt);
+  if (rc != 2) log.keep(rc == 0 ? opt.out_dir : staging_path(opt.out_dir));
+  return rc;
 }
 
 }  // namespace

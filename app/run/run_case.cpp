@@ -11,6 +11,7 @@
 #include "app/run/dry_run.hpp"
 #include "app/output/case_files.hpp"
 #include "app/output/result_block.hpp"
+#include "app/output/run_log.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -61,7 +62,7 @@ void check_finite(const dem::System& sys) {
 class Progress {
  public:
   Progress(const RunSpan& span, const dem::System& sys)
-      : span_(span), tty_(::isatty(::fileno(stderr)) != 0), t0_(std::chrono::steady_clock::now()),
+      : span_(span), tty_(stderr_is_terminal()), t0_(std::chrono::steady_clock::now()),
         steps0_(sys.steps()), psteps0_(sys.stats().particle_steps) {}
   void line(const dem::System& sys, double ke, const DemScene& scene) {
     const double wall =
