@@ -54,9 +54,11 @@ std::string result_block(const ojson& s, const std::filesystem::path& dir) {
     const double x = at(s, {"transition_location_LD"});
     if (std::isfinite(x))
       lines.push_back(fmt::format(
-          "transition at {:.3g} ± {:.2g} L/D; pressure {:.4g} Pa there, {:.4g} Pa at the section's end",
+          "transition at {:.3g} ± {:.2g} L/D; pressure {:.4g} Pa ({:.3g} bar) there, {:.4g} Pa "
+          "({:.3g} bar) at the section's end",
           x, at(s, {"transition_uncertainty_LD"}), at(s, {"pressure_at_transition_Pa"}),
-          at(s, {"pressure_end_Pa"})));
+          at(s, {"pressure_at_transition_Pa"}) / 1e5, at(s, {"pressure_end_Pa"}),
+          at(s, {"pressure_end_Pa"}) / 1e5));
     else
       lines.push_back("no transition inside the DEM's domain (summary.json coupling.transition says why)");
   }

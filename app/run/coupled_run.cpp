@@ -207,7 +207,8 @@ void report_coupling(const Case& c, const CouplingSetup& k, const std::vector<De
                      const std::string& error, Summary& s) {
   if (runs.empty()) {  // the first DEM run could not be read (e.g. no complete window)
     for (const char* key : {"transition_location_LD", "transition_uncertainty_LD",
-                            "pressure_at_transition_Pa", "pressure_end_Pa"})
+                            "pressure_at_transition_Pa", "pressure_end_Pa",
+                            "pressure_at_transition_bar", "pressure_end_bar"})
       s.set(key, kNaN);
     s.set("coupling_iterations", 0);
     Summary o;
@@ -227,6 +228,8 @@ void report_coupling(const Case& c, const CouplingSetup& k, const std::vector<De
   s.set("transition_uncertainty_LD", t.found ? t.uncertainty_x_over_d : kNaN);
   s.set("pressure_at_transition_Pa", plug ? plug->interface.stress : kNaN);
   s.set("pressure_end_Pa", plug ? plug->pressure_out() : kNaN);
+  s.set("pressure_at_transition_bar", plug ? plug->interface.stress / 1e5 : kNaN);  // 1 bar = 1e5 Pa
+  s.set("pressure_end_bar", plug ? plug->pressure_out() / 1e5 : kNaN);
   s.set("coupling_iterations", static_cast<std::int64_t>(history.size()));
 
   Summary o;

@@ -132,6 +132,7 @@ void BackPressureWall::summarise(Summary& s) const {
   b.set("mean_target_N", samples_ ? target_sum_ / n : 0.0);
   b.set("mean_force_over_target", samples_ && target_sum_ > 0 ? force_sum_ / target_sum_ : 0.0);
   b.set("mean_pressure_Pa", samples_ ? force_sum_ / n / area : 0.0);
+  b.set("mean_pressure_bar", samples_ ? force_sum_ / n / area / 1e5 : 0.0);  // 1 bar = 1e5 Pa
   b.set("steps_averaged", samples_);
   b.set("saturated_fraction", samples_ ? static_cast<double>(saturated_) / n : 0.0);
   b.set("wide_open_fraction", samples_ ? static_cast<double>(wide_open_) / n : 0.0);

@@ -48,7 +48,8 @@ TEST(ResultBlock, NoFigureAndNoTransitionAreSaid) {
   s["transition_uncertainty_LD"] = 0.1;
   s["pressure_at_transition_Pa"] = 1200.0;
   s["pressure_end_Pa"] = 4.5e5;
-  EXPECT_NE(result_block(s, "x").find("transition at 3.21 ± 0.1 L/D; pressure 1200 Pa there, 4.5e+05 Pa"),
+  EXPECT_NE(result_block(s, "x").find("transition at 3.21 ± 0.1 L/D; pressure 1200 Pa (0.012 bar) there, "
+                                  "4.5e+05 Pa (4.5 bar) at"),
             std::string::npos)
       << result_block(s, "x");
 }
