@@ -7,7 +7,12 @@ DIR with results.h5 (a run folder): writes DIR/figures/*.png from whatever of th
 (see docs/results.md), leaving out quietly what is missing:
   /time_series          output, pellets in the domain and kinetic energy against time;
                         solids pulsing (packing per screw turn against time); torque and power
-  /profiles/along_channel   packing, velocities, coordination, pressure along the channel
+  /channel/by_turn      the degree of fill of each screw turn over its axial positions
+  /profiles/along_channel   packing, velocities (screw and lab frame), coordination, the
+                        Love–Weber mean stress along the channel
+Every figure along the screw marks the hopper's opening and the flow section (where the output is
+counted); every figure against time shades the averaging window the summary's figures are means
+over; "turn k" is named with the axial positions it covers (x/D, drive end at 0).
   /profiles/across_channel  packing and velocities across the channel (trailing -> pushing flight)
   /coordination         the normalised coordination-number distribution, start and end (seed Fig 9)
   /coupling, /plug      the whole feed section (feed_section.png): packing and coordination along
@@ -26,6 +31,11 @@ import json
 import math
 import os
 import sys
+
+try:
+    import tomllib  # Python 3.11+
+except ImportError:  # pragma: no cover
+    tomllib = None
 
 import matplotlib
 
@@ -69,7 +79,73 @@ def label(text, unit):
     return f"{text} [{unit}]" if unit else text
 
 
-def time_series(f, out, summary=None):
+def run_context(d, summary):
+    """What the figures mark: barrel diameter D [m], the hopper opening (x/D from, to), the flow
+    section (x/D), the averaging window (t0, t1 [s]); NaN or None where the run has none."""
+    ctx = {"D": math.nan, "hopper": None, "section": math.nan, "window": (math.nan, math.nan)}
+    case = {}
+    if tomllib is not None:
+        try:
+            with open(os.path.join(d, "case.resolved.toml"), "rb") as fh:
+                case = tomllib.load(fh)
+        except (OSError, ValueError):
+            case = {}
+    D = number((case.get("barrel") or {}).get("diameter"))
+    ctx["D"] = D
+    h = case.get("hopper") or {}
+    xc, ln = number(h.get("position")), number(h.get("length"))
+    if not (math.isnan(D) or math.isnan(xc) or math.isnan(ln)):
+        ctx["hopper"] = ((xc - ln / 2) / D, (xc + ln / 2) / D)
+    o = (summary or {}).get("output") or {}
+    ctx["section"] = number(o.get("section_LD"))
+    t0, t1 = number(o.get("window_start_s")), number(o.get("window_end_s"))
+    if math.isnan(t0):
+        t0 = number(((summary or {}).get("measurements") or {}).get("window_start_s"))
+    ctx["window"] = (t0, t1)
+    return ctx
+
+
+def mark_screw(ax, ctx, scale=1.0, legend=True):
+    """The hopper opening (shaded) and the flow section (dotted) on an axial axis in x/D
+    (scale = D for an axis in metres)."""
+    if math.isnan(scale):
+        return
+    if ctx.get("hopper"):
+        a, b = ctx["hopper"]
+        ax.axvspan(a * scale, b * scale, color="0.5", alpha=0.15,
+                   label="hopper opening" if legend else None)
+    if not math.isnan(ctx.get("section", math.nan)):
+        ax.axvline(ctx["section"] * scale, color="k", ls=":", lw=1.2,
+                   label="flow section (output counted)" if legend else None)
+
+
+def mark_window(ax, ctx, legend=True):
+    t0, t1 = ctx.get("window", (math.nan, math.nan))
+    if math.isnan(t0):
+        return
+    if math.isnan(t1):
+        t1 = ax.get_xlim()[1]
+    ax.axvspan(t0, t1, color="C3", alpha=0.08, label="averaging window" if legend else None)
+
+
+def turn_spans(f):
+    """[(k, start x/D, end x/D)] of /channel/by_turn, or []."""
+    g = f.get("channel/by_turn")
+    k, a, b = column(g, "turn"), column(g, "start_LD"), column(g, "end_LD")
+    if k is None or a is None or b is None:
+        return []
+    return [(int(k[i]), float(a[i]), float(b[i])) for i in range(len(k))]
+
+
+def turn_name(spans, k):
+    """'turn k (x/D a-b)' for column k-1 of packing_by_turn."""
+    for n, a, b in spans:
+        if n == k:
+            return f"turn {k} (x/D {a:.2f}–{b:.2f})"
+    return f"turn {k}"
+
+
+def time_series(f, out, summary=None, ctx=None):
     g = f.get("time_series")
     if g is None:
         return
@@ -95,7 +171,9 @@ def time_series(f, out, summary=None):
                 ax.fill_between([t0, t1], m - se, m + se, color="C3", alpha=0.15, lw=0)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("mass flow [kg/h]")
-        ax.set_title("Output against time")
+        sec = number(o.get("section_LD"))
+        ax.set_title("Output against time" +
+                     ("" if math.isnan(sec) else f": through the flow section at x/D = {sec:.3g}"))
         ax.grid(alpha=0.3)
         ax.legend()
         save(fig, os.path.join(out, "mass_flow.png"), "mass flow against time")
@@ -119,13 +197,16 @@ def time_series(f, out, summary=None):
         fig, ax = plt.subplots(figsize=(7, 4))
         cmap = plt.get_cmap("viridis")
         n = pk.shape[1]
+        spans = turn_spans(f)
         for k in range(n):
-            ax.plot(t, pk[:, k], lw=1.1, color=cmap(k / max(1, n - 1)), label=f"turn {k + 1}")
+            ax.plot(t, pk[:, k], lw=1.1, color=cmap(k / max(1, n - 1)),
+                    label=turn_name(spans, k + 1))
+        mark_window(ax, ctx or {})
         ax.set_xlabel("time [s]")
         ax.set_ylabel("packing fraction [-]")
         ax.set_title("Solids pulsing: packing per screw turn")
         ax.grid(alpha=0.3)
-        ax.legend(ncol=min(n, 4), fontsize="small")
+        ax.legend(ncol=min(n, 3), fontsize="x-small")
         save(fig, os.path.join(out, "packing_by_turn.png"), "solids pulsing (packing per turn)")
     # Torque and drive power.
     panels = [(n, lab, u) for n, lab, u in (("screw_torque_Nm", "screw torque", "N m"),
@@ -136,8 +217,11 @@ def time_series(f, out, summary=None):
                                  squeeze=False)
         for ax, (n, lab, u) in zip(axes[:, 0], panels):
             ax.plot(t, column(g, n), lw=1.1, color="C2")
+            mark_window(ax, ctx or {}, legend=ax is axes[0, 0])
             ax.set_ylabel(label(lab, unit_of(g, n, u)))
             ax.grid(alpha=0.3)
+        if not math.isnan((ctx or {}).get("window", (math.nan,))[0]):
+            axes[0, 0].legend(fontsize="small")
         axes[-1, 0].set_xlabel("time [s]")
         axes[0, 0].set_title("Screw torque and drive power")
         save(fig, os.path.join(out, "torque.png"), "screw torque / drive power")
@@ -154,7 +238,7 @@ def profile_panels(g, x, quantities):
     return panels
 
 
-def draw_profiles(g, x, xlabel, quantities, title, path, what):
+def draw_profiles(g, x, xlabel, quantities, title, path, what, decorate=None):
     panels = profile_panels(g, x, quantities)
     if not panels:
         return
@@ -162,37 +246,83 @@ def draw_profiles(g, x, xlabel, quantities, title, path, what):
                              squeeze=False)
     for ax, (ytitle, lines, unit) in zip(axes[:, 0], panels):
         for n, lab in lines:
-            ax.plot(x, column(g, n), marker="o", ms=3, lw=1.2, label=lab)
+            ax.plot(x, column(g, n), marker="o", ms=3, lw=1.2, ls="--" if "lab frame" in lab else "-",
+                    label=lab)
         ax.set_ylabel(label(ytitle, unit))
         ax.grid(alpha=0.3)
-        if len(lines) > 1:
-            ax.legend(fontsize="small")
+        if decorate:
+            decorate(ax, ax is axes[0, 0])
+        if len(lines) > 1 or (decorate and ax is axes[0, 0]):
+            ax.legend(fontsize="x-small")
     axes[-1, 0].set_xlabel(xlabel)
     axes[0, 0].set_title(title)
     save(fig, path, what)
 
 
-def profiles(f, out):
+def window_text(ctx):
+    t0, t1 = ctx.get("window", (math.nan, math.nan))
+    if math.isnan(t0):
+        return "means over the averaging window"
+    return (f"means over the averaging window {t0:.3g}–{t1:.3g} s" if not math.isnan(t1)
+            else f"means over the averaging window from {t0:.3g} s")
+
+
+def profiles(f, out, ctx=None):
+    ctx = ctx or {}
+    spans = turn_spans(f)
+
+    def along_marks(ax, first):
+        mark_screw(ax, ctx, legend=first)
+        for k, a, b in spans:  # every other turn shaded, each named at the top panel
+            if k % 2 == 0:
+                ax.axvspan(a, b, color="C0", alpha=0.04)
+            if first:
+                ax.text(0.5 * (a + b), 1.0, f"turn {k}", transform=ax.get_xaxis_transform(),
+                        ha="center", va="bottom", fontsize="x-small")
+
     g = f.get("profiles/along_channel")
     if g is not None and column(g, "x_LD") is not None:
         x = column(g, "x_LD")
         draw_profiles(
-            g, x, "axial position x / D [-]",
+            g, x, "axial position x / D [-] (drive end at 0)",
             [("packing fraction", [("packing", "packing")], "-"),
-             ("velocity", [("v_cross_m_s", "cross-channel"), ("v_down_m_s", "down-channel")],
+             ("velocity", [("v_down_m_s", "down-channel, screw frame"),
+                           ("v_cross_m_s", "cross-channel, screw frame"),
+                           ("v_lab_down", "down-channel, lab frame (barrel at rest)")],
               "m/s"),
              ("coordination number", [("coordination", "coordination")], "-"),
-             ("pressure", [("pressure_Pa", "pressure")], "Pa")],
-            "Along the channel", os.path.join(out, "along_channel.png"), "along-channel profiles")
+             ("Love–Weber mean stress −tr σ/3", [("pressure_Pa", "Love–Weber mean stress")], "Pa")],
+            "Along the channel: " + window_text(ctx) + "\n",
+            os.path.join(out, "along_channel.png"), "along-channel profiles", along_marks)
+    g = f.get("channel/by_turn")
+    fill = column(g, "fill")
+    if fill is not None and spans:
+        fig, ax = plt.subplots(figsize=(7, 3.8))
+        for (k, a, b), v in zip(spans, fill):
+            if b > a and not math.isnan(v):
+                ax.bar(0.5 * (a + b), v, width=0.95 * (b - a), color="C0", alpha=0.8)
+                ax.text(0.5 * (a + b), v, f"turn {k}\n{v:.2f}", ha="center", va="bottom",
+                        fontsize="x-small")
+        mark_screw(ax, ctx)
+        ax.set_xlabel("axial position x / D [-] (drive end at 0)")
+        ax.set_ylabel("degree of fill [-]")
+        ax.set_title("Fill per screw turn (pellet volume / channel volume): " + window_text(ctx),
+                     fontsize="small")
+        ax.grid(alpha=0.3, axis="y")
+        if ctx.get("hopper") or not math.isnan(ctx.get("section", math.nan)):
+            ax.legend(fontsize="x-small")
+        save(fig, os.path.join(out, "fill_by_turn.png"), "fill per screw turn")
     g = f.get("profiles/across_channel")
     if g is not None and column(g, "xi") is not None:
         x = column(g, "xi")
         draw_profiles(
             g, x, "position across the channel ξ [-] (0 trailing flight, 1 pushing flight)",
             [("packing fraction", [("packing", "packing")], "-"),
-             ("velocity", [("v_down_m_s", "down-channel"), ("v_cross_m_s", "cross-channel")],
+             ("velocity", [("v_down_m_s", "down-channel, screw frame"),
+                           ("v_cross_m_s", "cross-channel, screw frame"),
+                           ("v_lab_down", "down-channel, lab frame (barrel at rest)")],
               "m/s")],
-            "Across the channel", os.path.join(out, "across_channel.png"),
+            "Across the channel: " + window_text(ctx), os.path.join(out, "across_channel.png"),
             "across-channel profiles")
 
 
@@ -233,7 +363,7 @@ def attr(group, name):
         return math.nan
 
 
-def feed_section(f, out):
+def feed_section(f, out, ctx=None):
     """The whole feed section: the DEM part (packing, coordination along x) and the plug part
     (pressure along x), the transition (or the interface) marked."""
     dem = f.get("coupling/dem_profile")
@@ -252,7 +382,8 @@ def feed_section(f, out):
     if z is not None:
         a2.plot(x, z, "-", color="C1", label="coordination")
     a2.set_ylabel("mean coordination [-]", color="C1")
-    a1.set_title("DEM part (window means)")
+    a1.set_title("DEM part (means over the transition windows)")
+    mark_screw(a1, ctx or {}, scale=(ctx or {}).get("D", math.nan))
     found = tr is not None and attr(tr, "found") == 1.0
     xt = attr(tr, "x_m") if found else math.nan
     ut = attr(tr, "uncertainty_m") if found else math.nan
@@ -298,10 +429,11 @@ def plot_run(d):
     except (OSError, ValueError):
         pass
     with h5py.File(os.path.join(d, "results.h5"), "r") as f:
-        time_series(f, out, summary)
-        profiles(f, out)
+        ctx = run_context(d, summary)
+        time_series(f, out, summary, ctx)
+        profiles(f, out, ctx)
         coordination(f, out)
-        feed_section(f, out)
+        feed_section(f, out, ctx)
 
 
 def number(v):

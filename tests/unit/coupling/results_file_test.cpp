@@ -306,7 +306,18 @@ TEST(PlotResults, DrawsTheFiguresOfTheTablesPresent) {
   coord.columns = {Column::real("contacts", "", "z", {0, 1, 2, 3}),
                    Column::real("frequency_start", "", "count", {10, 5, 3, 1}),
                    Column::real("frequency_end", "", "count", {1, 4, 8, 6})};
-  write_results(tmp.path() / "results.h5", {ts, along, across, coord});
+  Table by_turn{"channel/by_turn", {}, {}, {}};
+  by_turn.columns = {Column::real("turn", "", "k", {1, 2, 3}),
+                     Column::real("start_LD", "", "a", {0.0, 1.0, 2.0}),
+                     Column::real("end_LD", "", "b", {1.0, 2.0, 3.0}),
+                     Column::real("fill", "", "f", {0.3, 0.35, 0.4})};
+  write_results(tmp.path() / "results.h5", {ts, along, across, coord, by_turn});
+  // What the figures mark: the hopper opening, the flow section and the averaging window.
+  tmp.write("case.resolved.toml",
+            "[barrel]\ndiameter = 0.0508\n[hopper]\nposition = 0.0381\nlength = 0.0508\n");
+  tmp.write("summary.json", "{\"output\": {\"kg_per_h\": 11.0, \"standard_error_kg_per_h\": 0.5, "
+                            "\"window_start_s\": 1.0, \"window_end_s\": 2.0, \"section_LD\": 2.5, "
+                            "\"steady\": true}}\n");
   const auto figures = make_plots(tmp.path());
   std::vector<std::string> names;
   for (const auto& f : figures) {
@@ -315,7 +326,8 @@ TEST(PlotResults, DrawsTheFiguresOfTheTablesPresent) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{
                        "mass_flow.png", "inventory.png", "packing_by_turn.png", "torque.png",
-                       "along_channel.png", "across_channel.png", "coordination.png"}));
+                       "along_channel.png", "fill_by_turn.png", "across_channel.png",
+                       "coordination.png"}));
 
   TempDir only;
   write_results(only.path() / "results.h5",
