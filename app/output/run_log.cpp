@@ -1,8 +1,8 @@
-// The run's log (run_log.hpp): fds 1 and 2 go through a pipe each; a reader thread per pipe
-// passes every chunk on to the original descriptor and appends it to the copy.
+// The run's log (run_log.hpp): while a RunLog lives, the C streams stdout and stderr are
+// replaced by streams (fopencookie) whose every write goes on to the original descriptor (1 or 2)
+// and into the copy, in the order the program wrote them.
 #include "app/output/run_log.hpp"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,7 +12,7 @@
 namespace fz::coupling {
 
 namespace {
-// Taken once, before any RunLog replaces fd 2.
+// Taken once, before any RunLog replaces stderr (a cookie stream has no descriptor).
 const bool kStderrIsTerminal = ::isatty(2) != 0;
 
 void write_all(int fd, const char* p, std::size_t n) {
@@ -28,62 +28,57 @@ void write_all(int fd, const char* p, std::size_t n) {
 
 bool stderr_is_terminal() { return kStderrIsTerminal; }
 
+struct RunLog::Sink {
+  RunLog* log;
+  int fd;
+};
+
+ssize_t RunLog::cookie_write(void* cookie, const char* data, std::size_t n) {
+  auto* s = static_cast<Sink*>(cookie);
+  write_all(s->fd, data, n);
+  s->log->append(data, n);
+  return static_cast<ssize_t>(n);
+}
+
 RunLog::RunLog() {
   std::fflush(stdout);
   std::fflush(stderr);
-  running_ = true;
-  start(out_, 1);
-  start(err_, 2);
-  // Lines reach the log (and a pipe) in the order they were printed.
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-}
-
-RunLog::~RunLog() { stop(); }
-
-void RunLog::start(Tee& t, int fd) {
-  int p[2];
-  if (::pipe(p) != 0) return;
-  t.saved = ::dup(fd);
-  if (t.saved < 0 || ::dup2(p[1], fd) < 0) {
-    ::close(p[0]);
-    ::close(p[1]);
-    if (t.saved >= 0) ::close(t.saved);
-    t.saved = -1;
+  out_sink_ = new Sink{this, 1};
+  err_sink_ = new Sink{this, 2};
+  cookie_io_functions_t io{nullptr, &RunLog::cookie_write, nullptr, nullptr};
+  FILE* out = ::fopencookie(out_sink_, "w", io);
+  FILE* err = ::fopencookie(err_sink_, "w", io);
+  if (!out || !err) {
+    if (out) std::fclose(out);
+    if (err) std::fclose(err);
     return;
   }
-  ::close(p[1]);
-  ::fcntl(p[0], F_SETFD, FD_CLOEXEC);
-  ::fcntl(t.saved, F_SETFD, FD_CLOEXEC);
-  t.fd = fd;
-  t.read_end = p[0];
-  t.reader = std::thread([this, &t] {
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = ::read(t.read_end, buf, sizeof buf);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) break;
-      write_all(t.saved, buf, static_cast<std::size_t>(n));
-      append(buf, static_cast<std::size_t>(n));
-    }
-  });
+  // stdout line by line (as on a terminal), stderr unbuffered (as always).
+  std::setvbuf(out, nullptr, _IOLBF, 0);
+  std::setvbuf(err, nullptr, _IONBF, 0);
+  saved_out_ = stdout;
+  saved_err_ = stderr;
+  stdout = out;
+  stderr = err;
+  running_ = true;
 }
 
-void RunLog::finish(Tee& t) {
-  if (t.saved < 0) return;
-  // Putting the original back closes the pipe's last write end: the reader drains it and ends.
-  ::dup2(t.saved, t.fd);
-  if (t.reader.joinable()) t.reader.join();
-  ::close(t.read_end);
-  ::close(t.saved);
-  t.saved = t.read_end = -1;
+RunLog::~RunLog() {
+  stop();
+  delete out_sink_;
+  delete err_sink_;
 }
 
 void RunLog::stop() {
   if (!running_) return;
-  std::fflush(stdout);
-  std::fflush(stderr);
-  finish(out_);
-  finish(err_);
+  FILE* out = stdout;
+  FILE* err = stderr;
+  std::fflush(out);
+  std::fflush(err);
+  stdout = saved_out_;
+  stderr = saved_err_;
+  std::fclose(out);
+  std::fclose(err);
   running_ = false;
 }
 

@@ -1,14 +1,16 @@
 // DIR/log.txt: what a run printed, kept beside its results. While a RunLog lives, everything
-// written to the process's stdout and stderr (file descriptors 1 and 2: the header, progress,
-// warnings, the result: lines, messages of the libraries) still goes to where it went, and a
-// copy is kept; keep(folder) then appends the copy to folder/log.txt. On the copy a progress
-// line redrawn in place on a terminal ("\r...") keeps its last state only, and the terminal's
-// erase-to-end-of-line codes are dropped.
+// the program writes through the C streams stdout and stderr (the header, progress, warnings, the
+// result: lines, the libraries' messages; fmt::print and printf write there) still goes to where
+// it went, and a copy is kept in the order it was written; keep(folder) then appends the copy to
+// folder/log.txt. On the copy a progress line redrawn in place on a terminal ("\r...") keeps its
+// last state only, and the terminal's erase-to-end-of-line codes are dropped.
 #pragma once
+#include <sys/types.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <string>
-#include <thread>
 
 namespace fz::coupling {
 
@@ -18,7 +20,7 @@ bool stderr_is_terminal();
 
 class RunLog {
  public:
-  RunLog();   // starts copying fds 1 and 2 (if a pipe cannot be made: no copy, no log)
+  RunLog();   // starts copying stdout and stderr (if the streams cannot be made: no copy)
   ~RunLog();  // stops
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;
@@ -31,14 +33,13 @@ class RunLog {
   void stop();
 
  private:
-  struct Tee {
-    int fd = -1, saved = -1, read_end = -1;
-    std::thread reader;
-  };
-  void start(Tee& t, int fd);
-  void finish(Tee& t);
+  struct Sink;
+  static ssize_t cookie_write(void* cookie, const char* data, std::size_t n);
   void append(const char* data, std::size_t n);
-  Tee out_, err_;
+  Sink* out_sink_ = nullptr;
+  Sink* err_sink_ = nullptr;
+  std::FILE* saved_out_ = nullptr;
+  std::FILE* saved_err_ = nullptr;
   mutable std::mutex mutex_;
   std::string text_;
   bool running_ = false;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
 #include "app/config/case_config.hpp"
 #include "app/observe/channel_measures.hpp"
@@ -149,9 +150,12 @@ TEST(HoldUp, AKnownFillingGivesTheFillOfItsTurnAndTheTurnsPositions) {
 
   const auto d0 = per_turn.result();
   const auto& lo = d0.column("s_lo").values;
-  // The first bin lying wholly inside the flights.
+  // The first bin whose channel lies wholly inside the flights (the bin from s = 0 loses the
+  // half channel before x0).
+  const double b = frame.helix_b(), half_w = 0.5 * frame.channel_width();
   std::size_t j = 0;
-  while (lo[j] < 0) ++j;
+  while (b * lo[j] - half_w < fp.x0) ++j;
+  ASSERT_LT(b * d0.column("s_hi").values[j] + half_w, fp.x1);
   const double rp = 0.001, rmid = 0.5 * (fp.root_radius + fp.barrel_radius);
   fz::dem::Particles p;
   const int n = 12;
@@ -174,13 +178,16 @@ TEST(HoldUp, AKnownFillingGivesTheFillOfItsTurnAndTheTurnsPositions) {
   const double v_p = 4.0 / 3.0 * kPi * rp * rp * rp;
   Summary s;
   cm.summarize(s, nullptr, std::nan(""), p);
-  const auto& h = s.json()["hold_up"];
+  const auto written = nlohmann::json::parse(s.dump());  // as summary.json holds it (NaN: null)
+  const auto& h = written["hold_up"];
   const auto fill = h["fill_by_turn"];
   ASSERT_EQ(fill.size(), per_turn.bins());
   EXPECT_NEAR(per_turn.bin_volume()[j], v_turn, 1e-12 * v_turn);
   EXPECT_NEAR(fill[j].get<double>(), n * v_p / v_turn, 1e-12);
   for (std::size_t t = 0; t < fill.size(); ++t)
-    if (t != j) EXPECT_EQ(fill[t].get<double>(), 0.0) << "turn " << t + 1;
+    if (t != j) {
+      EXPECT_EQ(fill[t].get<double>(), 0.0) << "turn " << t + 1;
+    }
   // Turn j's channel centre line runs from x0 + b s_lo to x0 + b s_hi: one lead.
   EXPECT_NEAR(h["turn_start_LD"][j].get<double>(), lo[j] * frame.helix_b() / 0.0508, 1e-12);
   EXPECT_NEAR(h["turn_end_LD"][j].get<double>() - h["turn_start_LD"][j].get<double>(), 1.0, 1e-12);

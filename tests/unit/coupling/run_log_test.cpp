@@ -44,9 +44,9 @@ TEST(RunLog, KeepsBothStreamsAndTheLastStateOfARedrawnLine) {
 TEST(RunLog, ARunsLogHoldsTheResultLinesItPrinted) {
   TempDir tmp;
   tmp.write("p.toml",
-            "[run]\nduration = 0.02\ndt = 2e-5\n[contact]\nstiffness = 375\nrestitution = 0.5\n"
+            "[run]\nduration = 0.04\ndt = 2e-5\n[contact]\nstiffness = 375\nrestitution = 0.5\n"
             "[particles]\ncount = 100\ndiameter = 0.003\ndensity = 945\n[kinematics]\nrpm = 100\n"
-            "[output]\nplots = false\nobserve_every_deg = 30\nflow_section_LD = 1.0\n"
+            "[output]\nplots = false\nobserve_every_deg = 3\nflow_section_LD = 1.0\n"
             "across_LD = 1.0\n[barrel]\ndiameter = 0.0508\n[screw]\nchannel_depth = 0.01016\n"
             "lead = 0.0508\nflight_thickness = 0.00508\n[periodic]\nlength = 0.1016\n");
   const auto r = test::run_feedzone(tmp, "run p.toml --out run --threads 1");
