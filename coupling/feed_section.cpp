@@ -45,6 +45,28 @@ std::optional<InterfaceState> interface_of(const DemOutcome& d, const FeedSectio
 
 }  // namespace
 
+WindowsReading read_windows(const TransitionWindows& windows, const TransitionCriteria& criteria,
+                            const ChannelScale& scale, const FeedSectionSettings& settings,
+                            double dem_end, double pellet_density) {
+  WindowsReading r;
+  r.interface_x = std::numeric_limits<double>::quiet_NaN();
+  r.outcome.transition = detect_transition(windows.axial_profiles(), criteria, scale);
+  if (r.outcome.transition.found) {
+    r.interface_x = r.outcome.transition.x;
+    r.source = "transition";
+  } else if (settings.fallback_interface_position) {
+    r.interface_x = *settings.fallback_interface_position;
+    r.source = "fallback";
+  } else {
+    r.source = "none";
+  }
+  r.bin = windows.mean_at(std::isfinite(r.interface_x) ? r.interface_x : dem_end);
+  r.outcome.mass_flow = windows.mass_flow();
+  r.outcome.bulk_density = r.bin.packing * pellet_density;
+  r.outcome.interface_stress = r.bin.axial_stress;
+  return r;
+}
+
 FeedSectionResult run_feed_section(const RunDem& run_dem, const PlugSide& plug,
                                    const FeedSectionSettings& settings) {
   settings.validate();

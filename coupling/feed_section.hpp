@@ -12,6 +12,7 @@
 
 #include "coupling/handoff/plug_handoff.hpp"
 #include "coupling/transition/transition_detector.hpp"
+#include "coupling/transition/transition_windows.hpp"
 #include "dem/boundaries/back_pressure.hpp"
 
 namespace fz::coupling {
@@ -25,6 +26,23 @@ struct DemOutcome {
 };
 
 using RunDem = std::function<DemOutcome(double back_pressure_Pa)>;
+
+struct FeedSectionSettings;
+
+// One DEM run read from its transition windows: the detector's answer on them, the interface
+// (the transition, else settings.fallback_interface_position, else none), the window-mean values
+// of the bin there (of the bin at dem_end when there is none), and from them the outcome the
+// driver iterates on: the windows' mass flow, the bulk density (packing x pellet density
+// [kg/m^3]) and the axial stress at the interface.
+struct WindowsReading {
+  DemOutcome outcome;
+  TransitionWindows::BinValues bin;
+  double interface_x = 0;  // [m]; NaN: none
+  std::string source;      // "transition", "fallback" or "none"
+};
+WindowsReading read_windows(const TransitionWindows& windows, const TransitionCriteria& criteria,
+                            const ChannelScale& scale, const FeedSectionSettings& settings,
+                            double dem_end, double pellet_density);
 
 // The plug side of the iteration.
 struct PlugSide {

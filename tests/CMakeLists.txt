@@ -1,5 +1,6 @@
-# One test executable per module (unit tests link only what they test), plus physics acceptance
-# tests. Every test asserts a number that would be wrong if the physics were.
+# One unit-test executable per module (each links only what it tests), the DEM's physics
+# acceptance tests, and the integration tests. Every test asserts a number that would be wrong if
+# the physics were.
 include(GoogleTest)
 function(fz_test_exe name dir)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -14,15 +15,18 @@ function(fz_test_exe name dir)
                          PROPERTIES LABELS ${dir} ENVIRONMENT "OMP_NUM_THREADS=1")
   endif()
 endfunction()
+# unit/: one module each, from typed inputs (no case files, no program runs). integration/:
+# whole cases (a TOML case read into a scene, or the feedzone program run on one), and the
+# binary's promises (folders, locks, signals, refusals, the case fuzzer). physics/: the DEM's
+# acceptance tests. Files are named test_<idea>.cpp.
 fz_test_exe(fz_dem_unit_tests unit/dem fz_dem)
 fz_test_exe(fz_plug_unit_tests unit/plug fz_plug)
-fz_test_exe(fz_coupling_unit_tests unit/coupling fz_app)
-# The command-line tests run build/feedzone: building the tests builds it, and a missing binary fails.
-add_dependencies(fz_coupling_unit_tests feedzone)
+fz_test_exe(fz_coupling_unit_tests unit/coupling fz_coupling)
+fz_test_exe(fz_app_unit_tests unit/app fz_app)
 fz_test_exe(fz_physics_tests physics fz_dem)
-# The promises of the feedzone binary (folders, locks, signals, refusals): these tests run it.
-fz_test_exe(fz_reliability_tests reliability fz_app)
-add_dependencies(fz_reliability_tests feedzone)
+# The integration tests run build/feedzone: building them builds it, and a missing binary fails.
+fz_test_exe(fz_integration_tests integration fz_app)
+add_dependencies(fz_integration_tests feedzone)
 # The layering (dem/, plug/ <- coupling/ <- app/) read from the include lines; the planted tree's
 # two violations must make the same check fail.
 add_test(NAME Layering.IncludesFollowTheModules

@@ -114,9 +114,9 @@ Table profile_table(const dem::ProfileData& d, const std::string& group, double 
 dem::HelicalFrame measuring_frame(const Case& c, dem::HelicalFlightParams flights) {
   // A periodic section's flights overhang the period by a lead at each end: the frame covers the
   // period itself (the same helix, started one lead later).
-  if (c.declared("periodic")) {
+  if (const auto periodic = read_config(c).periodic) {
     flights.x0 = 0;
-    flights.x1 = read_periodic(c).length;
+    flights.x1 = periodic->length;
     flights.start_angle += 2 * kPi;
   }
   return dem::HelicalFrame(flights);
@@ -181,7 +181,7 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   // A coupled run also keeps the load-bearing network (dem/observers/backbone_coordination.hpp):
   // the backbone's share of the bin's pellet volume, and that share times the backbone
   // coordination, whose ratio is the bin's backbone coordination (rattlers left out).
-  backbone_ = c.declared("coupling");
+  backbone_ = k.coupling.has_value();
   if (backbone_) {
     fields.scalar_names.insert(fields.scalar_names.end(), {"backbone", "backbone_contacts"});
     fields.scalar_units.insert(fields.scalar_units.end(), {"1", "1"});
@@ -203,10 +203,13 @@ Measurements::Measurements(const Case& c, const dem::System& sys, const Extruder
   // Transition windows for the coupling: whole observations, so that a window's length does not
   // depend on rounding of the accumulated rotation.
   if (k.coupling) {
-    window_obs_ = static_cast<std::size_t>(std::max<long>(
+    TransitionWindowSettings w;
+    w.observations_per_window = static_cast<std::size_t>(std::max<long>(
         1, std::lround(k.coupling->window_revolutions * 2 * kPi / every_rad_)));
-    max_windows_ = static_cast<std::size_t>(k.coupling->windows);
-    window_bin_width_ = along.ds * frame_->helix_b();
+    w.kept = static_cast<std::size_t>(k.coupling->windows);
+    w.bin_width = along.ds * frame_->helix_b();
+    w.backbone = backbone_;
+    windows_.emplace(*along_, w);
   }
 }
 
@@ -382,22 +385,7 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
     if (in_window) {
       along_->observe(obs);
       across_->observe(obs);
-      if (window_obs_ > 0) {
-        const double turns = turned_ / (2 * kPi);
-        if (!window_now_) {
-          window_now_.emplace(TransitionWindow{*along_, t, t, beyond, beyond, turns, turns});
-          window_now_->profile.reset();
-        }
-        window_now_->profile.observe(obs);
-        window_now_->time_last = t;
-        window_now_->mass_last = beyond;
-        window_now_->turns_last = turns;
-        if (window_now_->profile.observations() >= window_obs_) {
-          windows_.push_back(std::move(*window_now_));
-          window_now_.reset();
-          if (windows_.size() > max_windows_) windows_.erase(windows_.begin());
-        }
-      }
+      if (windows_) windows_->observe(obs, t, beyond, turned_ / (2 * kPi));
     }
   }
 }
@@ -441,7 +429,7 @@ std::vector<Table> Measurements::tables() const {
     out.push_back(profile_table(across_->result(), "profiles/across_channel", barrel_diameter_,
                                 "averaged over the window at output.across_LD"));
 
-  if (!windows_.empty()) out.push_back(window_mean_table());
+  if (windows_ && !windows_->complete().empty()) out.push_back(window_mean_table());
 
   if (!coord_start_.empty()) {
     Table c;
@@ -467,122 +455,13 @@ std::vector<Table> Measurements::tables() const {
   return out;
 }
 
-namespace {
-
-// Per bin: the backbone coordination, (volume share x backbone contacts) / (volume share); NaN
-// where the bin holds no backbone pellet.
-std::vector<double> backbone_ratio(const dem::ProfileData& d) {
-  const auto& b = d.column("backbone").values;
-  const auto& bz = d.column("backbone_contacts").values;
-  std::vector<double> z(b.size());
-  for (std::size_t k = 0; k < b.size(); ++k)
-    z[k] = b[k] > 0 ? bz[k] / b[k] : std::numeric_limits<double>::quiet_NaN();
-  return z;
-}
-
-// Per bin: -sigma_xx, compression positive [Pa].
-std::vector<double> axial_stress_of(const dem::ProfileData& d) {
-  const auto& st = d.column("stress").values;
-  std::vector<double> sxx(d.bins);
-  for (std::size_t k = 0; k < d.bins; ++k) sxx[k] = -st[9 * k];
-  return sxx;
-}
-
-}  // namespace
-
-std::vector<AxialProfile> Measurements::axial_profiles() const {
-  std::vector<AxialProfile> out;
-  for (const auto& w : windows_) {
-    const auto d = w.profile.result();
-    AxialProfile a;
-    a.label = fmt::format("turns {:.2f}-{:.2f} (t = {:.4g}-{:.4g} s)", w.turns_first,
-                          w.turns_last, w.time_first, w.time_last);
-    a.x = d.column("x_centre").values;
-    a.width.assign(a.x.size(), window_bin_width_);
-    a.packing = d.column("packing_fraction").values;
-    a.coordination = d.column("coordination").values;
-    a.pressure = d.column("pressure").values;
-    if (backbone_) a.backbone_coordination = backbone_ratio(d);
-    a.axial_stress = axial_stress_of(d);
-    const auto& v = d.column("v_screw_down").values;
-    const auto& rms = d.column("v_screw_down_rms").values;
-    a.fluctuation.resize(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k)
-      a.fluctuation[k] = std::abs(v[k]) > 0 ? rms[k] / std::abs(v[k])
-                                            : std::numeric_limits<double>::quiet_NaN();
-    out.push_back(std::move(a));
-  }
-  return out;
-}
-
-double Measurements::windows_mass_flow() const {
-  if (windows_.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto& a = windows_.front();
-  const auto& b = windows_.back();
-  const double span = b.time_last - a.time_first;
-  return span > 0 ? (b.mass_last - a.mass_first) / span : std::numeric_limits<double>::quiet_NaN();
-}
-
-double Measurements::windows_time_first() const {
-  return windows_.empty() ? std::numeric_limits<double>::quiet_NaN() : windows_.front().time_first;
-}
-
-double Measurements::windows_time_last() const {
-  return windows_.empty() ? std::numeric_limits<double>::quiet_NaN() : windows_.back().time_last;
-}
-
-namespace {
-
-// Per-bin mean over the windows of one column (component `comp` of `comps`), NaN entries
-// skipped; NaN where every window is NaN.
-std::vector<double> mean_over_windows(const std::vector<dem::ProfileData>& ds,
-                                      const std::string& name, int comps = 1, int comp = 0) {
-  const std::size_t nb = ds.front().bins;
-  std::vector<double> m(nb, 0.0);
-  for (std::size_t k = 0; k < nb; ++k) {
-    double sum = 0;
-    std::size_t n = 0;
-    for (const auto& d : ds) {
-      const double v = d.column(name).values[k * static_cast<std::size_t>(comps) +
-                                              static_cast<std::size_t>(comp)];
-      if (std::isfinite(v)) {
-        sum += v;
-        ++n;
-      }
-    }
-    m[k] = n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
-  }
-  return m;
-}
-
-}  // namespace
-
-Measurements::BinValues Measurements::window_mean_at(double x) const {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  BinValues b{0, nan, nan, nan, nan};
-  if (windows_.empty()) return b;
-  std::vector<dem::ProfileData> ds;
-  for (const auto& w : windows_) ds.push_back(w.profile.result());
-  const auto& xc = ds.front().column("x_centre").values;
-  if (xc.empty()) return b;
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < xc.size(); ++k)
-    if (std::abs(xc[k] - x) < std::abs(xc[best] - x)) best = k;
-  b.bin = best;
-  b.x_centre = xc[best];
-  b.packing = mean_over_windows(ds, "packing_fraction")[best];
-  b.coordination = mean_over_windows(ds, "coordination")[best];
-  b.axial_stress = -mean_over_windows(ds, "stress", 9, 0)[best];  // -sigma_xx
-  return b;
-}
-
 Table Measurements::window_mean_table() const {
-  std::vector<dem::ProfileData> ds;
-  for (const auto& w : windows_) ds.push_back(w.profile.result());
+  const std::vector<dem::ProfileData> ds = windows_->results();
+  const double bin_width = windows_->settings().bin_width;
   Table t;
   t.group = "coupling/dem_profile";
   const auto& xc = ds.front().column("x_centre").values;
-  std::vector<double> xd(xc.size()), width(xc.size(), window_bin_width_);
+  std::vector<double> xd(xc.size()), width(xc.size(), bin_width);
   for (std::size_t k = 0; k < xc.size(); ++k) xd[k] = xc[k] / barrel_diameter_;
   auto sxx = mean_over_windows(ds, "stress", 9, 0);
   for (auto& v : sxx) v = -v;
@@ -615,7 +494,7 @@ Table Measurements::window_mean_table() const {
   std::vector<double> zb, sw;
   std::vector<std::vector<double>> zbw, sxw;
   for (const auto& d : ds) {
-    if (backbone_) zbw.push_back(backbone_ratio(d));
+    if (backbone_) zbw.push_back(backbone_coordination_of(d));
     sxw.push_back(axial_stress_of(d));
   }
   auto mean_of = [&](const std::vector<std::vector<double>>& per) {
@@ -649,10 +528,11 @@ Table Measurements::window_mean_table() const {
   t.text["about"] = "the transition windows the detector read: along-channel bins of "
                     "output.profile_bin_rad, the last coupling.windows windows of "
                     "coupling.window_revolutions turns (docs/coupling.md)";
-  t.reals["windows"] = static_cast<double>(windows_.size());
-  t.reals["observations_per_window"] = static_cast<double>(window_obs_);
-  t.reals["time_first_s"] = windows_.front().time_first;
-  t.reals["time_last_s"] = windows_.back().time_last;
+  t.reals["windows"] = static_cast<double>(windows_->complete().size());
+  t.reals["observations_per_window"] =
+      static_cast<double>(windows_->settings().observations_per_window);
+  t.reals["time_first_s"] = windows_->time_first();
+  t.reals["time_last_s"] = windows_->time_last();
   return t;
 }
 
@@ -663,8 +543,7 @@ void Measurements::restart_averaging(double t) {
   std::fill(coord_window_.begin(), coord_window_.end(), 0.0);
   coord_window_n_ = 0;
   window_open_ = false;
-  windows_.clear();
-  window_now_.reset();
+  if (windows_) windows_->clear();
 }
 
 void Measurements::write_time_series_csv(const std::filesystem::path& file) const {
@@ -799,12 +678,12 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
     }
     s.set("packing_fraction_mean", vv > 0 ? sv / vv : 0.0);
   }
-  if (window_obs_ > 0) {
+  if (windows_) {
     Summary w;
-    w.set("complete", windows_.size());
-    w.set("observations_each", window_obs_);
-    w.set("start_s", windows_time_first());
-    w.set("end_s", windows_time_last());
+    w.set("complete", windows_->complete().size());
+    w.set("observations_each", windows_->settings().observations_per_window);
+    w.set("start_s", windows_->time_first());
+    w.set("end_s", windows_->time_last());
     s.set("transition_windows", w);
   }
   if (coord_window_n_ > 0) {
@@ -834,17 +713,19 @@ void Measurements::save(CheckpointMeta& m) const {
   if (along_) m.arrays["obs.along"] = along_->save_sums();
   if (across_) m.arrays["obs.across"] = across_->save_sums();
   m.reals["obs.window_start_s"] = window_start_;
-  if (window_obs_ > 0) {
+  if (windows_) {
     // Per window (complete ones, then the one being filled): time, mass, turns at the first and
     // last observation; the profiles' sums under their own names.
-    std::vector<double> meta = {static_cast<double>(windows_.size()), window_now_ ? 1.0 : 0.0};
-    auto put = [&](const TransitionWindow& w, const std::string& name) {
+    const auto ws = windows_->save();
+    std::vector<double> meta = {static_cast<double>(ws.complete.size()), ws.filling ? 1.0 : 0.0};
+    auto put = [&](const TransitionWindows::WindowState& w, const std::string& name) {
       meta.insert(meta.end(), {w.time_first, w.time_last, w.mass_first, w.mass_last,
                                w.turns_first, w.turns_last});
-      m.arrays[name] = w.profile.save_sums();
+      m.arrays[name] = w.sums;
     };
-    for (std::size_t k = 0; k < windows_.size(); ++k) put(windows_[k], fmt::format("obs.window.{}", k));
-    if (window_now_) put(*window_now_, "obs.window.now");
+    for (std::size_t k = 0; k < ws.complete.size(); ++k)
+      put(ws.complete[k], fmt::format("obs.window.{}", k));
+    if (ws.filling) put(*ws.filling, "obs.window.now");
     m.arrays["obs.windows"] = std::move(meta);
   }
 }
@@ -903,22 +784,21 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
   if (across_) across_->load_sums(array("obs.across"));
   if (const auto it = m.reals.find("obs.window_start_s"); it != m.reals.end())
     window_start_ = it->second;
-  windows_.clear();
-  window_now_.reset();
-  if (window_obs_ > 0 && along_) {
+  if (windows_) {
     const auto& meta = array("obs.windows");
     const auto n = meta.size() >= 2 ? static_cast<std::size_t>(meta[0]) : 0;
     const bool now = meta.size() >= 2 && meta[1] != 0;
     if (meta.size() != 2 + 6 * (n + (now ? 1 : 0)))
       throw InputError({fmt::format("{}: observer state obs.windows is damaged", file.string())});
     auto take = [&](std::size_t k, const std::string& name) {
-      TransitionWindow w{*along_, meta[2 + 6 * k], meta[3 + 6 * k], meta[4 + 6 * k],
-                         meta[5 + 6 * k], meta[6 + 6 * k], meta[7 + 6 * k]};
-      w.profile.load_sums(array(name));
-      return w;
+      return TransitionWindows::WindowState{meta[2 + 6 * k], meta[3 + 6 * k], meta[4 + 6 * k],
+                                            meta[5 + 6 * k], meta[6 + 6 * k], meta[7 + 6 * k],
+                                            array(name)};
     };
-    for (std::size_t k = 0; k < n; ++k) windows_.push_back(take(k, fmt::format("obs.window.{}", k)));
-    if (now) window_now_ = take(n, "obs.window.now");
+    TransitionWindows::State ws;
+    for (std::size_t k = 0; k < n; ++k) ws.complete.push_back(take(k, fmt::format("obs.window.{}", k)));
+    if (now) ws.filling = take(n, "obs.window.now");
+    windows_->restore(ws);
   }
 }
 

@@ -33,7 +33,7 @@
 #include "app/output/checkpoint.hpp"
 #include "app/output/results_file.hpp"
 #include "app/output/summary.hpp"
-#include "coupling/transition/transition_detector.hpp"
+#include "coupling/transition/transition_windows.hpp"
 #include "dem/engine/system.hpp"
 #include "dem/observers/channel_profile.hpp"
 #include "dem/observers/helical_coordinates.hpp"
@@ -43,15 +43,6 @@ namespace fz::coupling {
 
 struct ExtruderScene;
 class SnapshotWriter;
-
-// One transition window: the along-channel profile over its observations, and the flow
-// section's reading (mass beyond it, dem/observers/section_flow.hpp) at its first and last one.
-struct TransitionWindow {
-  dem::ChannelProfile profile;
-  double time_first = 0, time_last = 0;  // [s]
-  double mass_first = 0, mass_last = 0;  // mass beyond the flow section [kg] (NaN: no section)
-  double turns_first = 0, turns_last = 0;  // screw turns since the run's start at those
-};
 
 // The helical frame the observers measure in: the flights' own, over the period itself for a
 // periodic section.
@@ -97,28 +88,11 @@ class Measurements {
   const dem::ChannelProfile* along() const { return along_ ? &*along_ : nullptr; }
   const dem::ChannelProfile* across() const { return across_ ? &*across_ : nullptr; }
 
-  // Transition windows ([coupling] only; empty otherwise): the complete ones, oldest first, at
-  // most coupling.windows. A window is complete after observations_per_window() observations
-  // = coupling.window_revolutions turns at output.observe_every_deg (at least one).
-  const std::vector<TransitionWindow>& transition_windows() const { return windows_; }
-  std::size_t observations_per_window() const { return window_obs_; }
-  // The windows as the detector reads them (coupling/transition/transition_detector.hpp): bin
-  // centre x (x_centre), width b ds along x, packing, coordination, pressure, and the
-  // down-channel fluctuation v_screw_down_rms / |v_screw_down|.
-  std::vector<AxialProfile> axial_profiles() const;
-  // Net mass flow through the flow section over the span of the complete windows [kg/s]: mass
-  // beyond it at the last window's last observation less at the first window's first, over the
-  // time between. NaN without two observations or without a flow section.
-  double windows_mass_flow() const;
-  double windows_time_first() const;  // [s], NaN without windows
-  double windows_time_last() const;
-  // The window-mean value of the along-channel profile's bin nearest x [m]: packing fraction and
-  // axial stress -sigma_xx (compression positive, Love–Weber) [Pa]. NaN without windows.
-  struct BinValues {
-    std::size_t bin = 0;
-    double x_centre = 0, packing = 0, axial_stress = 0, coordination = 0;
-  };
-  BinValues window_mean_at(double x) const;
+  // The transition windows ([coupling] only; null otherwise), filled inside the averaging
+  // window: coupling.window_revolutions turns at output.observe_every_deg each (at least one
+  // observation), the last coupling.windows complete ones kept
+  // (coupling/transition/transition_windows.hpp).
+  const TransitionWindows* transition_windows() const { return windows_ ? &*windows_ : nullptr; }
   // The window-mean profile (columns as ChannelProfile::result()'s, means over the windows of
   // the per-window values, NaN bins skipped), for results.h5.
   Table window_mean_table() const;
@@ -171,11 +145,7 @@ class Measurements {
   std::vector<double> coord_start_, coord_window_;
   std::size_t coord_window_n_ = 0;
   std::unique_ptr<SnapshotWriter> snapshots_;
-  // Transition windows.
-  std::size_t window_obs_ = 0, max_windows_ = 0;  // 0: no windows
-  double window_bin_width_ = 0;                   // b ds [m]
-  std::vector<TransitionWindow> windows_;         // complete, oldest first
-  std::optional<TransitionWindow> window_now_;    // being filled
+  std::optional<TransitionWindows> windows_;  // [coupling] only
   std::vector<Table> extra_tables_;
   bool backbone_ = false;  // [coupling]: the profiles keep the backbone coordination
 };

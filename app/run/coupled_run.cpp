@@ -87,33 +87,25 @@ CouplingSetup coupling_setup(const Case& c) {
 
 // The DEM's outcome from the observers' transition windows.
 DemRecord dem_outcome(const CouplingSetup& k, const Measurements& m, const Case& c) {
-  const auto profiles = m.axial_profiles();
-  if (profiles.empty())
+  const TransitionWindows* w = m.transition_windows();
+  if (!w || w->complete().empty())
     throw InputError({fmt::format(
         "{}: the run has no complete transition window: a window is coupling.window_revolutions "
         "= {} turns ({} observations), inside the averaging window after "
         "output.average_start_fraction = {} of run.duration; lengthen run.duration or shorten "
         "the windows",
         c.where("run.duration"), read_coupling(c).window_revolutions,
-        m.observations_per_window(), read_output(c).average_start_fraction)});
+        w ? w->settings().observations_per_window : 0, read_output(c).average_start_fraction)});
+  const WindowsReading read =
+      read_windows(*w, k.criteria, k.scale, k.settings, k.dem_end, k.pellet_density);
   DemRecord r;
-  r.windows = profiles.size();
-  r.t_first = m.windows_time_first();
-  r.t_last = m.windows_time_last();
-  r.outcome.transition = detect_transition(profiles, k.criteria, k.scale);
-  if (r.outcome.transition.found) {
-    r.interface_x = r.outcome.transition.x;
-    r.source = "transition";
-  } else if (k.settings.fallback_interface_position) {
-    r.interface_x = *k.settings.fallback_interface_position;
-    r.source = "fallback";
-  } else {
-    r.source = "none";
-  }
-  r.bin = m.window_mean_at(std::isfinite(r.interface_x) ? r.interface_x : k.dem_end);
-  r.outcome.mass_flow = m.windows_mass_flow();
-  r.outcome.bulk_density = r.bin.packing * k.pellet_density;
-  r.outcome.interface_stress = r.bin.axial_stress;
+  r.windows = w->complete().size();
+  r.t_first = w->time_first();
+  r.t_last = w->time_last();
+  r.outcome = read.outcome;
+  r.bin = read.bin;
+  r.interface_x = read.interface_x;
+  r.source = read.source;
   return r;
 }
 

@@ -43,7 +43,7 @@ CouplingSetup coupling_setup(const Case& c);
 struct DemRecord {
   double back_pressure = 0;     // the zone's target pressure of this run [Pa] (0: no zone)
   DemOutcome outcome;
-  Measurements::BinValues bin;  // the interface bin (window means)
+  TransitionWindows::BinValues bin;  // the interface bin (window means)
   double interface_x = kNaN;    // [m]: the transition, the fallback, or NaN (none)
   std::string source;           // "transition", "fallback" or "none"
   std::size_t windows = 0;
