@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/run/coupled_run.hpp"
 #include "app/output/checkpoint.hpp"
 #include "app/output/hdf5_handle.hpp"
@@ -154,7 +155,7 @@ std::vector<TransitionRow> redetect_transitions(const std::vector<fs::path>& dir
   for (const auto& d : dirs)
     for (const auto& [folder, swept] : expand(d)) {
       const Case c = saved_case(folder, overrides);
-      if (!c.declared("coupling"))
+      if (!read_config(c).coupling)
         throw InputError({fmt::format("{}: its case has no [coupling] section", folder.string())});
       CouplingSetup k = coupling_setup(c);
       if (k.criteria.min_pressure || k.criteria.max_fluctuation)

@@ -44,6 +44,12 @@ dem::BackPressureParams CaseConfig::back_pressure_params() const {
   return p;
 }
 
+bool CaseConfig::plug_only() const {
+  const bool dem = run || particles || insert || contact || !walls.empty() || screw || barrel ||
+                   hopper || feed || coupling || back_pressure || prefill;
+  return plug_sections && !dem;
+}
+
 CaseConfig read_config(const Case& c) {
   CaseConfig k;
   if (c.declared("run")) k.run = read_run(c);
@@ -64,6 +70,10 @@ CaseConfig read_config(const Case& c) {
   if (c.declared("prefill")) k.prefill = read_prefill(c);
   if (c.declared("fill")) k.fill = read_fill(c);
   if (c.declared("initial")) k.initial = read_initial(c);
+  k.walls = read_walls(c);
+  for (const char* s : {"plug", "plug_geometry", "plug_operation", "plug_friction",
+                        "plug_bulk_density", "plug_stress_ratios", "plug_solver"})
+    k.plug_sections = k.plug_sections || c.declared(s);
   return k;
 }
 

@@ -230,6 +230,18 @@ struct PrefillConfig {
 };
 PrefillConfig read_prefill(const Case& c);
 
+// [[walls]]: one static wall per table.
+struct WallConfig {
+  enum class Type { plane, cylinder_inside, cylinder_outside } type = Type::plane;
+  std::string name;        // as given; the default "wall<i>" stands for wall0, wall1, ...
+  double friction = 0;     // particle-wall mu
+  fz::dem::Vec3 point;     // on the plane, or on the cylinder's axis [m]
+  fz::dem::Vec3 normal;    // plane, as given (non-zero)
+  fz::dem::Vec3 axis;      // cylinder, as given (non-zero)
+  double radius = 0;       // cylinder [m]
+};
+std::vector<WallConfig> read_walls(const Case& c);
+
 struct CaseConfig {
   // A section the case does not declare (and that has no defaults to stand for it) is absent.
   std::optional<RunConfig> run;
@@ -250,6 +262,13 @@ struct CaseConfig {
   std::optional<PrefillConfig> prefill;
   std::optional<FillConfig> fill;
   std::optional<InitialConfig> initial;
+  std::vector<WallConfig> walls;  // [[walls]], in the case's order
+  bool plug_sections = false;     // one of [plug], [plug_geometry], ... [plug_solver] declared
+
+  // A case for `feedzone plug` alone: some [plug*] section and none of the DEM's ([run],
+  // [particles], [insert], [contact], [[walls]], [screw], [barrel], [hopper], [feed],
+  // [coupling], [back_pressure], [prefill]).
+  bool plug_only() const;
 
   // Derived quantities (each needs the sections it names; std::bad_optional_access otherwise).
   // R_b = D_b / 2 [m].

@@ -18,8 +18,9 @@ std::string judge_feed_limit(const FeedLimitFigures& f) {
 
 void report_feed_limit(const Case& c, const dem::System& sys, const ExtruderScene& ex,
                        const dem::ChannelProfile* along, Summary& s) {
-  if (!c.declared("hopper") || !along || along->observations() == 0) return;
-  const HopperConfig h = read_hopper(c);
+  const std::optional<HopperConfig> hopper = read_config(c).hopper;
+  if (!hopper || !along || along->observations() == 0) return;
+  const HopperConfig& h = *hopper;
   const double xh = h.position, half = 0.5 * h.length;
   const double width = h.width;
   FeedLimitFigures f;

@@ -11,23 +11,15 @@
 
 namespace fz::coupling {
 
-bool plug_only(const Case& c) {
-  for (const char* s : {"run", "particles", "insert", "contact", "walls", "screw", "barrel",
-                        "hopper", "feed", "coupling", "back_pressure", "prefill"})
-    if (c.declared(s)) return false;
-  for (const char* s : {"plug", "plug_geometry", "plug_operation", "plug_friction",
-                        "plug_bulk_density", "plug_stress_ratios", "plug_solver"})
-    if (c.declared(s)) return true;
-  return false;
-}
+bool plug_only(const Case& c) { return read_config(c).plug_only(); }
 
 void check_config(const Case& c, const std::filesystem::path& from) {
-  if (plug_only(c)) return;
+  const CaseConfig k = read_config(c);
+  if (k.plug_only()) return;
   check_dem_case(c);
-  if (c.declared("screw"))
-    check_measuring_sections(c, measuring_frame(c, flight_params(c)),
-                             read_barrel(c).diameter);
-  if (c.declared("coupling")) (void)coupling_setup(c);
+  if (k.screw)
+    check_measuring_sections(c, measuring_frame(c, flight_params(c)), k.barrel.value().diameter);
+  if (k.coupling) (void)coupling_setup(c);
   if (!from.empty()) check_start_from(c, from);
 }
 

@@ -2,6 +2,7 @@
 // checkpointing.hpp).
 #include "app/run/checkpointing.hpp"
 #include "app/config/case_config.hpp"
+#include "app/config/scene_shape.hpp"
 #include "app/observe/measurements.hpp"
 
 #include <fmt/format.h>
@@ -46,40 +47,15 @@ auto required(const Map& m, const char* key, const fs::path& file) {
   return it->second;
 }
 
-// The keys that shape the walls a checkpoint's pellets and contacts sit against. A run from a
-// checkpoint made in another scene would restore pellets inside walls (or contacts with walls that
-// are not there), so a difference is refused by key, before restoring.
-constexpr const char* kSceneKeys[] = {
-    "barrel.diameter",  "screw.channel_depth", "screw.lead",      "screw.flight_thickness",
-    "screw.flight_thickness_kind", "screw.flights", "screw.length", "hopper.position",
-    "hopper.length",    "hopper.width",        "hopper.height"};
-
+// The barrel, screw and hopper the checkpoint's pellets sit against (app/config/scene_shape.hpp):
+// a difference is refused by key, before restoring.
 void refuse_other_scene(const CheckpointData& data, const fs::path& file, const Case& c) {
-  toml::table saved;
-  try {
-    saved = toml::parse(data.meta.case_text);
-  } catch (const toml::parse_error&) {
-    return;  // no readable case in the file (not written by `feedzone run`): restore decides
-  }
+  const auto saved = saved_scene_shape(data.meta.case_text);
+  if (!saved) return;  // no readable case in the file (not written by `feedzone run`): restore decides
   std::string diff;
-  for (const char* key : kSceneKeys) {
-    if (!c.has(key)) continue;
-    const auto node = saved.at_path(key);
-    if (!node) continue;
-    std::string here, there;
-    bool same = true;
-    if (const auto v = node.value<double>()) {
-      const double now = c.real(key);
-      same = std::abs(now - *v) <= 1e-12 * std::max(std::abs(now), std::abs(*v));
-      here = fmt::format("{}", now), there = fmt::format("{}", *v);
-    } else if (const auto t = node.value<std::string>()) {
-      same = c.text(key) == *t;
-      here = c.text(key), there = *t;
-    }
-    if (!same)
-      diff += fmt::format("{}{} = {} in the checkpoint, {} in the case ({})",
-                          diff.empty() ? "" : "; ", key, there, here, c.where(key));
-  }
+  for (const auto& d : scene_differences(*saved, scene_shape(read_config(c))))
+    diff += fmt::format("{}{} = {} in the checkpoint, {} in the case ({})",
+                        diff.empty() ? "" : "; ", d.key, d.saved, d.here, c.where(d.key));
   if (!diff.empty())
     throw InputError({fmt::format(
         "{}: the checkpoint was made in another scene: {}. A run from a checkpoint continues "

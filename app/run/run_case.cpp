@@ -118,7 +118,7 @@ Summary ledger(const dem::System& sys) {
 bool check_run_set_up(const Case& c, std::string* plan) {
   if (plug_only(c)) return false;
   DemScene scene = build_dem_scene(c);
-  if (c.declared("coupling")) coupling_setup(c);
+  if (read_config(c).coupling) coupling_setup(c);
   const double t_end = read_run(c).duration;
   Measurements m(c, scene.system, scene.extruder.get(), scene.system.time(),
                  scene.system.time() + t_end);
@@ -136,7 +136,7 @@ int run_case(const Case& c, const RunOptions& opt) {
 
   DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
   dem::System& sys = scene.system;
-  const bool coupled = c.declared("coupling");
+  const bool coupled = read_config(c).coupling.has_value();
   std::optional<CouplingSetup> coupling;
   if (coupled) coupling = coupling_setup(c);  // InputError here too
   // The channel criteria's reference packing: given, cached, or measured now (seconds).

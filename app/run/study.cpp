@@ -158,8 +158,9 @@ StudySpec parse_study_args(const std::vector<std::string>& knobs,
 
 std::vector<StudyRun> study_runs(const StudySpec& spec, const Case& base, int threads) {
   std::vector<StudyRun> runs;
+  const CaseConfig cfg = read_config(base);
   for (const auto& k : spec.knobs) {
-    if (k.key == "turns" && !base.has("screw.lead"))
+    if (k.key == "turns" && !cfg.screw)
       throw InputError(
           {"study: --knob turns needs a case with [screw] (screw.length = turns "
            "times screw.lead)"});
@@ -168,11 +169,11 @@ std::vector<StudyRun> study_runs(const StudySpec& spec, const Case& base, int th
       StudyRun r{k.key, v, i == k.reference, spec.fixed, threads, folder_part(k.key, v)};
       if (k.key == "stiffness_scale") {
         const double f = *parse_real(v);
-        r.overrides.push_back("contact.stiffness=" + real_text(base.real("contact.stiffness") * f));
+        r.overrides.push_back("contact.stiffness=" + real_text(cfg.contact.value().stiffness * f));
         r.overrides.push_back("run.dt=0");  // the automatic step follows the stiffness
       } else if (k.key == "turns") {
         r.overrides.push_back("screw.length=" +
-                              real_text(*parse_real(v) * base.real("screw.lead")));
+                              real_text(*parse_real(v) * cfg.screw->lead));
       } else if (k.key == "threads") {
         r.threads = static_cast<int>(*parse_real(v));
       } else {

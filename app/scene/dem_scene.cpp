@@ -35,20 +35,20 @@ dem::RollingModel make_rolling(const ContactConfig& k) {
   return dem::find_rolling(k.rolling_model)->make(in);
 }
 
-dem::Wall make_wall(const Case& c, std::size_t k) {
-  const std::string at = fmt::format("walls[{}].", k);
-  const std::string type = c.text(at + "type");
+dem::Wall make_wall(const WallConfig& cfg, std::size_t k) {
   dem::Wall w;
-  w.name = c.text(at + "name");
-  if (w.name == "wall<i>") w.name = fmt::format("wall{}", k);
-  w.mu = c.real(at + "friction");
-  const dem::Vec3 point = c.vec3(at + "point");
-  if (type == "plane") {
-    w.shape = dem::Plane{point, c.vec3(at + "normal").normalized()};
-  } else if (type == "cylinder_inside") {
-    w.shape = dem::CylinderInside{point, c.vec3(at + "axis").normalized(), c.real(at + "radius")};
-  } else {
-    w.shape = dem::CylinderOutside{point, c.vec3(at + "axis").normalized(), c.real(at + "radius")};
+  w.name = cfg.name == "wall<i>" ? fmt::format("wall{}", k) : cfg.name;
+  w.mu = cfg.friction;
+  switch (cfg.type) {
+    case WallConfig::Type::plane:
+      w.shape = dem::Plane{cfg.point, cfg.normal.normalized()};
+      break;
+    case WallConfig::Type::cylinder_inside:
+      w.shape = dem::CylinderInside{cfg.point, cfg.axis.normalized(), cfg.radius};
+      break;
+    case WallConfig::Type::cylinder_outside:
+      w.shape = dem::CylinderOutside{cfg.point, cfg.axis.normalized(), cfg.radius};
+      break;
   }
   return w;
 }
@@ -122,13 +122,17 @@ void check_dem_case(const Case& c) {
   // [run], [particles], [insert] and [contact] are optional in the schema (a plug-only case has
   // none of them) but a DEM scene needs every one ([insert] is the extruder's feed or channel
   // fill when [screw] is declared).
-  const bool extruder = c.declared("screw");
+  const CaseConfig k = read_config(c);
+  const bool extruder = k.screw.has_value();
   if (!extruder) refuse_extruder_parts_without_screw(c);
   std::string missing;
-  const bool initial = c.declared("initial");  // a pellet file instead of [insert]
-  for (const char* section : {"run", "particles", "insert", "contact"})
-    if (!((extruder || initial) && std::string_view(section) == "insert") && !c.declared(section))
-      missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
+  const bool initial = k.initial.has_value();  // a pellet file instead of [insert]
+  const std::pair<const char*, bool> needed[] = {{"run", k.run.has_value()},
+                                                 {"particles", k.particles.has_value()},
+                                                 {"insert", k.insert || extruder || initial},
+                                                 {"contact", k.contact.has_value()}};
+  for (const auto& [section, present] : needed)
+    if (!present) missing += fmt::format("{}[{}]", missing.empty() ? "" : ", ", section);
   if (!missing.empty())
     throw InputError({fmt::format(
         "{}: missing {}: a DEM run needs [run], [particles], [insert] and [contact] (a case with "
@@ -163,14 +167,14 @@ void check_dem_case(const Case& c) {
           std::floor(have / kBytesPerPellet))});
   }
 
-  if (!extruder && c.declared("insert")) (void)insert_fraction(c);
+  if (!extruder && k.insert) (void)insert_fraction(c);
 }
 
 DemScene build_dem_scene(const Case& c) {
   check_dem_case(c);
-  const bool extruder = c.declared("screw");
-  const bool initial = c.declared("initial");
   const CaseConfig k = read_config(c);
+  const bool extruder = k.screw.has_value();
+  const bool initial = k.initial.has_value();
   const ParticlesConfig& particles = k.particles.value();
   const ContactConfig& contact = k.contact.value();
   const RunConfig& run = k.run.value();
@@ -191,7 +195,7 @@ DemScene build_dem_scene(const Case& c) {
   if (k.periodic) s.period = k.periodic->length;  // over [0, length)
   DemScene scene{dem::System(law, s), ts, contact.law, nullptr};
 
-  for (std::size_t k = 0; k < c.count("walls"); ++k) scene.system.add_wall(make_wall(c, k));
+  for (std::size_t i = 0; i < k.walls.size(); ++i) scene.system.add_wall(make_wall(k.walls[i], i));
   if (extruder) {
     build_extruder(c, scene);
     if (initial) {
@@ -202,7 +206,7 @@ DemScene build_dem_scene(const Case& c) {
   for (auto& w : scene.system.walls_mut()) w.mu_r = contact.wall_rolling_friction;
   if (extruder) return scene;
   if (initial) add_initial_state(c, scene.system, min_pellet_mass(particles));
-  if (!c.declared("insert")) return scene;
+  if (!k.insert) return scene;
 
   dem::InsertRequest req;
   req.region = make_region(k.insert.value());

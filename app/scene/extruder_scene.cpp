@@ -31,9 +31,14 @@ double ScrewSpeed::at(double t) const {
 double screw_omega(double rpm) { return -2 * std::numbers::pi * rpm / 60; }
 
 void refuse_extruder_parts_without_screw(const Case& c) {
-  for (const char* s : {"barrel", "hopper", "feed", "discharge", "periodic", "fill", "kinematics",
-                        "prefill"})
-    if (c.declared(s))
+  const CaseConfig k = read_config(c);
+  const std::pair<const char*, bool> parts[] = {
+      {"barrel", k.barrel.has_value()},   {"hopper", k.hopper.has_value()},
+      {"feed", k.feed.has_value()},       {"discharge", k.discharge.has_value()},
+      {"periodic", k.periodic.has_value()}, {"fill", k.fill.has_value()},
+      {"kinematics", k.kinematics.has_value()}, {"prefill", k.prefill.has_value()}};
+  for (const auto& [s, declared] : parts)
+    if (declared)
       throw InputError({fmt::format(
           "{}: [{}] is part of the extruder scene and needs a [screw] section", c.where(s), s)});
 }
@@ -175,7 +180,7 @@ void build_extruder(const Case& c, DemScene& scene) {
     ex->feed.emplace(f, seed);
     ex->feed_interval = feed.interval_steps;
     ex->mean_pellet_mass = ex->feed->mean_mass();
-  } else if (!c.declared("initial")) {  // an [initial] file: build_dem_scene adds it
+  } else if (!k.initial) {  // an [initial] file: build_dem_scene adds it
     dem::ChannelRegion ch;
     ch.x0 = 0;
     ch.x1 = len;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "app/config/case.hpp"
+#include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
 
 namespace fz::coupling {
@@ -46,6 +47,29 @@ SectionSpec walls_section() {
           },
       .checks = {check_directions},
   };
+}
+
+std::vector<WallConfig> read_walls(const Case& c) {
+  std::vector<WallConfig> out;
+  for (std::size_t i = 0; i < c.count("walls"); ++i) {
+    const std::string at = fmt::format("walls[{}].", i);
+    WallConfig w;
+    const std::string type = c.text(at + "type");
+    w.type = type == "plane"             ? WallConfig::Type::plane
+             : type == "cylinder_inside" ? WallConfig::Type::cylinder_inside
+                                         : WallConfig::Type::cylinder_outside;  // one_of
+    w.name = c.text(at + "name");
+    w.friction = c.real(at + "friction");
+    w.point = c.vec3(at + "point");
+    if (w.type == WallConfig::Type::plane) {
+      w.normal = c.vec3(at + "normal");
+    } else {
+      w.axis = c.vec3(at + "axis");
+      w.radius = c.real(at + "radius");
+    }
+    out.push_back(w);
+  }
+  return out;
 }
 
 }  // namespace fz::coupling
