@@ -11,6 +11,7 @@
 #include "app/run/dry_run.hpp"
 #include "app/output/case_files.hpp"
 #include "app/output/result_block.hpp"
+#include "app/output/run_log.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -61,7 +62,7 @@ void check_finite(const dem::System& sys) {
 class Progress {
  public:
   Progress(const RunSpan& span, const dem::System& sys)
-      : span_(span), tty_(::isatty(::fileno(stderr)) != 0), t0_(std::chrono::steady_clock::now()),
+      : span_(span), tty_(stderr_is_terminal()), t0_(std::chrono::steady_clock::now()),
         steps0_(sys.steps()), psteps0_(sys.stats().particle_steps) {}
   void line(const dem::System& sys, double ke, const DemScene& scene) {
     const double wall =
@@ -118,7 +119,7 @@ Summary ledger(const dem::System& sys) {
 bool check_run_set_up(const Case& c, std::string* plan) {
   if (plug_only(c)) return false;
   DemScene scene = build_dem_scene(c);
-  if (c.declared("coupling")) coupling_setup(c);
+  if (read_config(c).coupling) coupling_setup(c);
   const double t_end = read_run(c).duration;
   Measurements m(c, scene.system, scene.extruder.get(), scene.system.time(),
                  scene.system.time() + t_end);
@@ -136,7 +137,7 @@ int run_case(const Case& c, const RunOptions& opt) {
 
   DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
   dem::System& sys = scene.system;
-  const bool coupled = c.declared("coupling");
+  const bool coupled = read_config(c).coupling.has_value();
   std::optional<CouplingSetup> coupling;
   if (coupled) coupling = coupling_setup(c);  // InputError here too
   // The channel criteria's reference packing: given, cached, or measured now (seconds).
