@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/cli/command.hpp"
+#include "app/cli/wait_policy.hpp"
 #include "app/config/case.hpp"
 #include "app/run/exit_codes.hpp"
 #include "app/version.hpp"
@@ -60,6 +61,14 @@ int run_cli(int argc, char** argv) {
   try {
     for (const auto& [sub, cmd] : subs)
       if (sub->parsed()) {
+        // The runs that step the DEM choose how their threads wait from the machine's load (it
+        // may execute feedzone again; wait_policy.hpp). A benchmark keeps the environment's.
+        const std::string name = cmd->name;
+        if (name == "run" || name == "sweep" || name == "study") {
+          adapt_wait_policy(argv, args.threads);
+          if (const std::string note = wait_policy_note(); !note.empty())
+            std::cout << "feedzone: " << note << '\n';
+        }
         args.rest = sub->remaining();
         return cmd->run(args);
       }
