@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""Table and figure of the full-channel conveying study (scripts/rolling_study.sh: rolling
+resistance, channel depth, pellet size) against Darnell-Mol open discharge at the DEM's own bulk
+density (`feedzone plug` with pressure_out = pressure_in, flow_area = "channel", the run's screw,
+barrel and friction; Tadmor-Klein with equal stress ratios gives the same open-discharge angle, so
+it is not a second column).
+
+Usage: python3 scripts/rolling_study_report.py RUNS_DIR FEEDZONE_BINARY OUT_DIR
+Per run (RUNS_DIR/NAME/): output and its standard error and steady verdict (summary.json), the
+packing and coordination averaged over the window (results.h5 time series), and from the
+snapshots in the window: the bed's co-rotation (mean angular velocity of the pellets about the
+screw axis, lab frame, over the screw's) and the mean axial velocity over the positive
+displacement speed (lead x N)."""
+import glob, json, math, os, subprocess, sys, tempfile
+import h5py
+import numpy as np
+
+runs_dir, exe, out = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(out, exist_ok=True)
+RHO_S = 945.0
+
+
+def case_value(resolved, section, key, default=None):
+    sec = None
+    for line in open(resolved):
+        s = line.split('#')[0].strip()
+        if s.startswith('['):
+            sec = s.strip('[]')
+        elif '=' in s and sec == section and s.split('=')[0].strip() == key:
+            return float(s.split('=', 1)[1])
+    return default
+
+
+def plug_open_discharge(H, rpm, rho_b, model, D, lead, e, mu_b, mu_s):
+    text = f"""[plug]
+model = "{model}"
+flow_area = "channel"
+pressure_in = 1.0e3
+pressure_out = 1.0e3
+[plug_geometry]
+barrel_diameter = {D}
+channel_depth = {H}
+lead = {lead}
+flight_width = {e}
+flights = 1
+length = {2 * lead}
+[plug_operation]
+screw_speed_rpm = {rpm}
+[plug_friction]
+barrel = {mu_b}
+screw = {mu_s}
+[plug_bulk_density]
+law = "constant"
+value = {rho_b}
+"""
+    with tempfile.TemporaryDirectory() as d:
+        p = os.path.join(d, "plug.toml")
+        open(p, "w").write(text)
+        subprocess.run([exe, "plug", p, "--out", os.path.join(d, "o")], check=True,
+                       stdout=subprocess.DEVNULL, env=dict(os.environ, FEEDZONE_PYTHON="true"))
+        s = json.load(open(os.path.join(d, "o", "summary.json")))
+    od = s["open_discharge"]
+    return od["mass_flow_kg_per_h"], od["conveying_angle_deg"], s["positive_displacement_mass_flow_kg_per_h"]
+
+
+rows = []
+for d in sorted(glob.glob(os.path.join(runs_dir, "*", "summary.json"))):
+    run = os.path.dirname(d)
+    name = os.path.basename(run)
+    s = json.load(open(d))
+    res = os.path.join(run, "case.resolved.toml")
+    H = case_value(res, "screw", "channel_depth")
+    dia = case_value(res, "particles", "diameter")
+    rpm = case_value(res, "kinematics", "rpm")
+    mr = case_value(res, "contact", "rolling_friction", 0.0)
+    geo = dict(D=case_value(res, "barrel", "diameter"), lead=case_value(res, "screw", "lead"),
+               e=case_value(res, "screw", "flight_thickness"),
+               mu_b=case_value(res, "barrel", "friction"), mu_s=case_value(res, "screw", "friction"))
+    o = s["output"]
+    t0 = o["window_start_s"] or 0.0
+    with h5py.File(os.path.join(run, "results.h5")) as f:
+        ts = f["time_series"]
+        t = ts["time_s"][:]
+        w = t >= t0
+        packing = float(np.mean(ts["packing_by_turn"][:][w]))
+        coord = float(np.mean(ts["coordination_mean"][:][w]))
+    omega_s = 2 * math.pi * rpm / 60.0  # the screw turns at -omega_s about +x
+    snap_turns = case_value(res, "output", "snapshot_every_turns", 1.0)
+    corot, vax = [], []
+    for snap in sorted(glob.glob(os.path.join(run, "snapshots", "snapshot_*.h5"))):
+        with h5py.File(snap) as f:
+            x = f["pellets/position"][:]
+            v = f["pellets/velocity"][:]
+        # the snapshot's time: its index times the interval
+        idx = int(os.path.basename(snap).split('_')[1].split('.')[0])
+        ts_ = idx * snap_turns * 60.0 / rpm
+        if ts_ < t0 - 1e-9 or v.shape[0] == 0:
+            continue
+        r2 = x[:, 1] ** 2 + x[:, 2] ** 2
+        wx = (x[:, 1] * v[:, 2] - x[:, 2] * v[:, 1]) / r2
+        corot.append(float(np.mean(wx)) / (-omega_s))
+        vax.append(float(np.mean(v[:, 0])) / (geo["lead"] * rpm / 60.0))
+    rho_b = RHO_S * packing
+    dm, dm_theta, pd = plug_open_discharge(H, rpm, rho_b, "darnell_mol", **geo)
+    rows.append(dict(name=name, H=H, d=dia, Hd=H / dia, rpm=rpm, mr=mr, out=o["kg_per_h"],
+                     se=o["standard_error_kg_per_h"], steady=o["steady"], packing=packing,
+                     coord=coord, corot=np.mean(corot) if corot else float('nan'),
+                     vax=np.mean(vax) if vax else float('nan'), dm=dm, dm_theta=dm_theta,
+                     pd=pd, wall=s["wall_seconds"], snaps=len(corot)))
+
+rows.sort(key=lambda r: (r["rpm"], r["d"], r["H"], r["mr"]))
+md = ["| run | rpm | H [mm] | d [mm] | H/d | mu_r | output [kg/h] ± se | steady | packing | Z | co-rotation | v_x / (lead N) | Darnell-Mol [kg/h] (theta) | DEM / DM | wall [s] |",
+      "|---|---:|---:|---:|---:|---:|---|---|---:|---:|---:|---:|---|---:|---:|"]
+for r in rows:
+    out_s = "null" if r["out"] is None else f'{r["out"]:.1f} ± {r["se"]:.1f}'
+    ratio = "" if r["out"] is None else f'{r["out"] / r["dm"]:.2f}'
+    md.append(f'| {r["name"]} | {r["rpm"]:.0f} | {1e3 * r["H"]:.2f} | {1e3 * r["d"]:.0f} | {r["Hd"]:.2f} | {r["mr"]:.2f} | {out_s} | {"yes" if r["steady"] else "no"} | {r["packing"]:.3f} | {r["coord"]:.2f} | {r["corot"]:.3f} | {r["vax"]:.3f} | {r["dm"]:.1f} ({r["dm_theta"]:.1f}°) | {ratio} | {r["wall"]:.0f} |')
+open(os.path.join(out, "rolling_study.md"), "w").write("\n".join(md) + "\n")
+json.dump(rows, open(os.path.join(out, "rolling_study.json"), "w"), indent=1, default=float)
+print("\n".join(md))
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+a = [r for r in rows if r["rpm"] == 100 and abs(r["d"] - 0.003) < 1e-9 and abs(r["H"] - 0.01016) < 1e-9]
+a.sort(key=lambda r: r["mr"])
+for rr, lab in ((a, "100 rpm"), (sorted([r for r in rows if r["rpm"] == 50], key=lambda r: r["mr"]), "50 rpm")):
+    if rr:
+        ax[0].errorbar([r["mr"] for r in rr], [r["out"] / r["rpm"] for r in rr],
+                       yerr=[r["se"] / r["rpm"] for r in rr], marker="o", capsize=3, label="DEM " + lab)
+if a:
+    ax[0].axhline(a[0]["dm"] / 100, ls="--", color="k", label="Darnell–Mol open discharge")
+ax[0].set_xlabel("rolling friction μ_r (pellet–pellet and pellet–wall)")
+ax[0].set_ylabel("specific output [kg/h/rpm]")
+ax[0].set_title("seed screw, H/d 3.39, full periodic section")
+ax[0].legend(fontsize=8)
+for m, mk in ((0.0, "o"), (0.1, "s")):
+    b = sorted([r for r in rows if r["rpm"] == 100 and abs(r["d"] - 0.003) < 1e-9 and abs(r["mr"] - m) < 1e-9], key=lambda r: r["Hd"])
+    if b:
+        ax[1].plot([r["Hd"] for r in b], [r["out"] / r["dm"] for r in b], marker=mk, label=f"d 3 mm, μ_r {m}")
+    c = sorted([r for r in rows if r["rpm"] == 100 and abs(r["H"] - 0.01016) < 1e-9 and abs(r["mr"] - m) < 1e-9], key=lambda r: r["Hd"])
+    if len(c) > 1:
+        ax[1].plot([r["Hd"] for r in c], [r["out"] / r["dm"] for r in c], marker=mk, ls=":", label=f"H 10.16 mm, d varied, μ_r {m}")
+ax[1].axhline(1, color="k", lw=0.8)
+ax[1].set_xlabel("channel depth / pellet diameter H/d")
+ax[1].set_ylabel("DEM output / Darnell–Mol (at the DEM's bulk density)")
+ax[1].legend(fontsize=7)
+ax[1].set_title("100 rpm")
+for m, mk in ((0.0, "o"), (0.1, "s")):
+    b = sorted([r for r in rows if r["rpm"] == 100 and abs(r["mr"] - m) < 1e-9], key=lambda r: r["Hd"])
+    ax[2].plot([r["Hd"] for r in b], [r["corot"] for r in b], marker=mk, ls="none", label=f"μ_r {m}")
+ax[2].set_xlabel("H/d")
+ax[2].set_ylabel("bed co-rotation ω_bed / ω_screw (lab frame)")
+ax[2].legend(fontsize=8)
+fig.tight_layout()
+fig.savefig(os.path.join(out, "rolling-study.png"), dpi=110)
