@@ -7,7 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/unit/coupling/case_test_util.hpp"
+#include "tests/case_test_util.hpp"
 
 namespace fz::coupling {
 namespace {
