@@ -103,18 +103,20 @@ for d in sorted(glob.glob(os.path.join(runs_dir, "*", "summary.json"))):
     rho_b = RHO_S * packing
     dm, dm_theta, pd = plug_open_discharge(H, rpm, rho_b, "darnell_mol", **geo)
     rows.append(dict(name=name, H=H, d=dia, Hd=H / dia, rpm=rpm, mr=mr, out=o["kg_per_h"],
-                     se=o["standard_error_kg_per_h"], steady=o["steady"], packing=packing,
+                     se=o["standard_error_kg_per_h"], steady=o["steady"], drift=o["drift_kg_per_h"],
+                     drift_se=o["drift_standard_error_kg_per_h"], packing=packing,
                      coord=coord, corot=np.mean(corot) if corot else float('nan'),
                      vax=np.mean(vax) if vax else float('nan'), dm=dm, dm_theta=dm_theta,
                      pd=pd, wall=s["wall_seconds"], snaps=len(corot)))
 
 rows.sort(key=lambda r: (r["rpm"], r["d"], r["H"], r["mr"]))
-md = ["| run | rpm | H [mm] | d [mm] | H/d | mu_r | output [kg/h] ± se | steady | packing | Z | co-rotation | v_x / (lead N) | Darnell-Mol [kg/h] (theta) | DEM / DM | wall [s] |",
+md = ["| run | rpm | H [mm] | d [mm] | H/d | mu_r | output [kg/h] ± se | drift across the window [kg/h] ± se | packing | Z | co-rotation | v_x / (lead N) | Darnell-Mol [kg/h] (theta) | DEM / DM | wall [s] |",
       "|---|---:|---:|---:|---:|---:|---|---|---:|---:|---:|---:|---|---:|---:|"]
 for r in rows:
     out_s = "null" if r["out"] is None else f'{r["out"]:.1f} ± {r["se"]:.1f}'
+    drift_s = "" if r["drift"] is None else f'{r["drift"]:+.1f} ± {r["drift_se"]:.1f}' + (" (steady)" if r["steady"] else "")
     ratio = "" if r["out"] is None else f'{r["out"] / r["dm"]:.2f}'
-    md.append(f'| {r["name"]} | {r["rpm"]:.0f} | {1e3 * r["H"]:.2f} | {1e3 * r["d"]:.0f} | {r["Hd"]:.2f} | {r["mr"]:.2f} | {out_s} | {"yes" if r["steady"] else "no"} | {r["packing"]:.3f} | {r["coord"]:.2f} | {r["corot"]:.3f} | {r["vax"]:.3f} | {r["dm"]:.1f} ({r["dm_theta"]:.1f}°) | {ratio} | {r["wall"]:.0f} |')
+    md.append(f'| {r["name"]} | {r["rpm"]:.0f} | {1e3 * r["H"]:.2f} | {1e3 * r["d"]:.0f} | {r["Hd"]:.2f} | {r["mr"]:.2f} | {out_s} | {drift_s} | {r["packing"]:.3f} | {r["coord"]:.2f} | {r["corot"]:.3f} | {r["vax"]:.3f} | {r["dm"]:.1f} ({r["dm_theta"]:.1f}°) | {ratio} | {r["wall"]:.0f} |')
 open(os.path.join(out, "rolling_study.md"), "w").write("\n".join(md) + "\n")
 json.dump(rows, open(os.path.join(out, "rolling_study.json"), "w"), indent=1, default=float)
 print("\n".join(md))
