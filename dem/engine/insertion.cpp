@@ -45,6 +45,30 @@ InsertResult insert_random(System& sys, const InsertRequest& req, Random& rng) {
   for (std::size_t k = 0; k < p.size(); ++k) grid.add(p.x[k], p.radius[k]);
 
   InsertResult res;
+  if (req.clump) {
+    for (std::uint64_t n = 0; n < req.count; ++n) {
+      const Real rad = 0.5 * req.diameter * (1 + req.spread * rng.uniform(-1, 1));
+      const ClumpShape shape = req.clump->scaled_to_volume(4.0 / 3.0 * std::numbers::pi * rad * rad * rad);
+      bool placed = false;
+      for (std::uint64_t a = 0; a < req.max_attempts && !placed; ++a) {
+        ++res.attempts;
+        const Vec3 x =
+            std::visit([&](const auto& g) { return sample(g, shape.bounding_radius, rng); }, req.region);
+        const Quat q = uniform_rotation(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1));
+        const Eigen::Matrix3d R = q.toRotationMatrix();
+        bool free = true;
+        for (std::size_t s = 0; s < shape.size() && free; ++s)
+          free = grid.free(x + R * shape.offset[s], shape.radius[s]);
+        if (!free) continue;
+        for (std::size_t s = 0; s < shape.size(); ++s) grid.add(x + R * shape.offset[s], shape.radius[s]);
+        sys.add_clump(x, req.velocity, q, Vec3::Zero(), shape, req.density);
+        placed = true;
+      }
+      if (!placed) break;
+      ++res.inserted;
+    }
+    return res;
+  }
   for (std::uint64_t n = 0; n < req.count; ++n) {
     const Real rad = 0.5 * req.diameter * (1 + req.spread * rng.uniform(-1, 1));
     bool placed = false;

@@ -1,6 +1,8 @@
 // Random sequential insertion: places spheres at uniformly random, mutually non-overlapping
 // positions inside a region (also clear of the particles already there), from a seeded generator,
-// so the same seed gives the same packing.
+// so the same seed gives the same packing. With a clump shape, each pellet is a rigid clump of
+// that shape, scaled to the volume of a sphere of the drawn diameter, turned to a uniformly random
+// orientation, whole inside the region and clear of everything there.
 #pragma once
 #include <cstdint>
 #include <variant>
@@ -27,6 +29,7 @@ struct InsertRequest {
   Real density = 945;        // [kg/m^3]
   Vec3 velocity = Vec3::Zero();
   std::uint64_t max_attempts = 1000;  // per particle
+  const ClumpShape* clump = nullptr;  // pellet shape (any scale); null: spheres
 };
 
 struct InsertResult {

@@ -98,7 +98,8 @@ class ForceKernel {
                                const ContactHistories& in) = 0;
   virtual void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
                        const std::vector<std::vector<std::uint32_t>>& wall_candidates,
-                       const SystemSettings& s, StepStats& stats, ContactRecord* record) = 0;
+                       const SystemSettings& s, StepStats& stats, ContactRecord* record,
+                       const Real* contact_mass) = 0;
 };
 
 namespace {
@@ -263,7 +264,7 @@ class KernelFor final : public ForceKernel {
 
   void compute(Particles& p, const VerletList& list, std::vector<Wall>& walls,
                const std::vector<std::vector<std::uint32_t>>& cand, const SystemSettings& s,
-               StepStats& stats, ContactRecord* record) override {
+               StepStats& stats, ContactRecord* record, const Real* contact_mass) override {
     const auto t_pairs = Clock::now();
     const std::size_t n = p.size();
     const std::size_t np = list.pairs();
@@ -274,6 +275,8 @@ class KernelFor final : public ForceKernel {
     const Vec3* w = p.w.data();
     const Real* rad = p.radius.data();
     const Real* mass = p.mass.data();
+    // The mass a contact's damping sees: the particle's, or a clump member's body's.
+    [[maybe_unused]] const Real* cmass = contact_mass ? contact_mass : mass;
     [[maybe_unused]] const Real* inv_inertia = p.inv_inertia.data();
     Vec3* f = p.f.data();
     Vec3* tq = p.tq.data();
@@ -376,7 +379,7 @@ class KernelFor final : public ForceKernel {
           const Vec3 vr = v[j] - v[i] - (ri * w[i] + rj * w[j]).cross(nv);
           cb.nx[m] = nv.x(), cb.ny[m] = nv.y(), cb.nz[m] = nv.z();
           cb.ov[m] = g2.cut - dist;
-          if constexpr (Law::uses_mass) cb.meff[m] = mass[i] * mass[j] / (mass[i] + mass[j]);
+          if constexpr (Law::uses_mass) cb.meff[m] = cmass[i] * cmass[j] / (cmass[i] + cmass[j]);
           cb.vx[m] = vr.x(), cb.vy[m] = vr.y(), cb.vz[m] = vr.z();
           cb.slot[m] = g2.q;
         }
@@ -483,7 +486,7 @@ class KernelFor final : public ForceKernel {
       slot_m_.resize(cw.size());
       std::visit(
           [&](const auto& shape) {
-            wall_contacts += wall_forces(shape, wall, cw, p, dt, k, max_frac, record);
+            wall_contacts += wall_forces(shape, wall, cw, p, cmass, dt, k, max_frac, record);
           },
           wall.shape);
       Vec3 rf = Vec3::Zero(), rm = Vec3::Zero();
@@ -503,7 +506,8 @@ class KernelFor final : public ForceKernel {
  private:
   template <class Shape>
   std::uint64_t wall_forces(const Shape& shape, const Wall& wall,
-                            const std::vector<std::uint32_t>& cw, Particles& p, Real dt,
+                            const std::vector<std::uint32_t>& cw, Particles& p,
+                            const Real* cmass, Real dt,
                             std::size_t k, Real& max_frac, ContactRecord* record) {
     const WallFrame frame(wall.motion);
     History* hist = wall_hist_[k].data();
@@ -534,7 +538,7 @@ class KernelFor final : public ForceKernel {
       ContactState c;
       c.n = -out;
       c.overlap = overlap;
-      c.m_eff = p.mass[i];
+      c.m_eff = cmass[i];
       c.v_rel = wall.motion.surface_velocity(at) - p.v[i] - ri * p.w[i].cross(c.n);
       c.mu = wall.mu;
       const ContactResult r = law_.evaluate(c, hist[s].law, dt);
@@ -657,14 +661,135 @@ ParticleId System::add_particle(const Vec3& x, const Vec3& v, Real radius, Real 
   p_.f.back() = p_.mass.back() * s_.gravity;
   ++ledger_.inserted;
   lists_valid_ = false;
+  if (clumps_.size()) index_clumps();
   return pid;
 }
 
+std::size_t System::add_clump(const Vec3& x, const Vec3& v, const Quat& q, const Vec3& omega,
+                              const ClumpShape& shape, Real density) {
+  const std::size_t n = shape.size();
+  const Real m = density * shape.volume;
+  const Quat qn = q.normalized();
+  const Eigen::Matrix3d R = qn.toRotationMatrix();
+  std::vector<ParticleId> ids;
+  for (std::size_t s = 0; s < n; ++s) {
+    const ParticleId pid = next_id_++;
+    const Vec3 r = R * shape.offset[s];
+    p_.add(pid, x + r, v + omega.cross(r), shape.radius[s], density);
+    const std::size_t i = p_.size() - 1;
+    p_.w[i] = omega;
+    p_.mass[i] = m / static_cast<Real>(n);
+    p_.inv_mass[i] = 1 / p_.mass[i];
+    p_.f[i] = p_.mass[i] * s_.gravity;
+    ids.push_back(pid);
+    ++ledger_.inserted;
+  }
+  body_of_id_.resize(next_id_, -1);
+  for (auto id : ids) body_of_id_[id] = static_cast<std::int32_t>(clumps_.size());
+  clumps_.add(x, v, qn, omega, m, density * shape.inertia, ids, shape.offset);
+  clumps_.f.back() = m * s_.gravity;
+  lists_valid_ = false;
+  index_clumps();
+  return clumps_.size() - 1;
+}
+
+void System::index_clumps() {
+  const std::size_t n = p_.size();
+  is_member_.assign(n, 0);
+  contact_mass_.assign(p_.mass.begin(), p_.mass.end());
+  body_of_id_.resize(next_id_, -1);
+  std::vector<std::int64_t> row(next_id_, -1);
+  for (std::size_t i = 0; i < n; ++i) row[p_.id[i]] = static_cast<std::int64_t>(i);
+  member_index_.resize(clumps_.members());
+  for (std::size_t k = 0; k < clumps_.size(); ++k) {
+    // A member's rolling inertia (dem/contact/rolling_*): the body's smallest principal moment.
+    const Real inv_i = 1 / clumps_.inertia[k].minCoeff();
+    for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) {
+      const std::int64_t i = row[clumps_.member_id[s]];
+      if (i < 0) throw std::logic_error("clump member missing from the particle store");
+      member_index_[s] = static_cast<std::uint32_t>(i);
+      is_member_[i] = 1;
+      contact_mass_[i] = clumps_.mass[k];
+      p_.inv_inertia[i] = inv_i;
+    }
+  }
+}
+
+void System::place_member(std::size_t k, std::size_t s, const Eigen::Matrix3d& R,
+                          const Vec3& omega, Real& moved2) {
+  const std::uint32_t i = member_index_[s];
+  const Vec3 r = R * clumps_.member_offset[s];
+  p_.x[i] = clumps_.x[k] + r + Vec3(clumps_.member_shift[s], 0, 0);
+  p_.v[i] = clumps_.v[k] + omega.cross(r);
+  p_.w[i] = omega;
+  const auto& xb = list_.build_positions();
+  if (i < xb.size()) moved2 = std::max(moved2, (p_.x[i] - xb[i]).squaredNorm());
+}
+
+void System::gather_clump_forces() {
+  // F = sum f_i; T = sum (x_i - X) x (f_i - m_i g) + tq_i: the members' weights act at the
+  // centre of mass, so gravity exerts no torque on the body.
+  const std::size_t nb = clumps_.size();
+#pragma omp parallel for schedule(static) if (nb > kParallelMin)
+  for (std::size_t k = 0; k < nb; ++k) {
+    Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+    for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) {
+      const std::uint32_t i = member_index_[s];
+      const Vec3 r = p_.x[i] - Vec3(clumps_.member_shift[s], 0, 0) - clumps_.x[k];
+      F += p_.f[i];
+      T += r.cross(p_.f[i] - p_.mass[i] * s_.gravity) + p_.tq[i];
+    }
+    clumps_.f[k] = F;
+    clumps_.tq[k] = T;
+  }
+}
+
+void System::discharge_clumps_past_sinks() {
+  // A clump leaves whole, when its centre of mass is past a sink.
+  std::vector<std::uint8_t> gone(clumps_.size(), 0);
+  bool any = false;
+  for (const auto& sink : sinks_)
+    for (std::size_t k = 0; k < clumps_.size(); ++k)
+      if (sink.closest(clumps_.x[k]).gap < 0) gone[k] = 1, any = true;
+  if (!any) return;
+  for (std::size_t i = p_.size(); i-- > 0;) {
+    const std::int32_t b = body_of_id_[p_.id[i]];
+    if (b >= 0 && gone[b]) {
+      ledger_.discharged_mass += p_.mass[i];
+      p_.remove(i);
+      ++ledger_.discharged;
+    }
+  }
+  for (std::size_t k = clumps_.size(); k-- > 0;)
+    if (gone[k]) {
+      for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s)
+        body_of_id_[clumps_.member_id[s]] = -1;
+      clumps_.remove(k);
+    }
+  for (std::size_t k = 0; k < clumps_.size(); ++k)
+    for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s)
+      body_of_id_[clumps_.member_id[s]] = static_cast<std::int32_t>(k);
+}
+
+Real System::kinetic_energy() const {
+  if (!clumps_.size()) return p_.kinetic_energy();
+  Real e = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (!is_member_[k])
+      e += 0.5 * p_.mass[k] * p_.v[k].squaredNorm() + 0.5 * p_.w[k].squaredNorm() / p_.inv_inertia[k];
+  for (std::size_t k = 0; k < clumps_.size(); ++k) e += clumps_.kinetic_energy(k);
+  return e;
+}
+
 void System::discharge(std::size_t k) {
+  if (clumps_.size() && body_of_id_[p_.id[k]] >= 0)
+    throw std::logic_error("discharge: particle " + std::to_string(p_.id[k]) +
+                           " is a member of a rigid clump");
   ledger_.discharged_mass += p_.mass[k];
   p_.remove(k);
   ++ledger_.discharged;
   lists_valid_ = false;
+  if (clumps_.size()) index_clumps();
 }
 
 std::size_t System::add_wall(Wall w) {
@@ -745,10 +870,13 @@ void System::rebuild(bool sort) {
   id_slot_.assign(next_id_, -1);
   for (std::size_t r = 0; r + 1 < old_rows.size(); ++r) id_slot_[built_ids_[r]] = static_cast<std::int64_t>(r);
 
-  // Sinks: particles past a sink plane leave the domain.
+  // Sinks: particles past a sink plane leave the domain (clumps by their centre of mass; not
+  // while restoring, whose positions are those of the last build, and the bodies' the latest).
+  const bool bodies = clumps_.size() > 0;
+  if (bodies && !restoring_) discharge_clumps_past_sinks();
   for (const auto& sink : sinks_)
     for (std::size_t k = p_.size(); k-- > 0;)
-      if (sink.closest(p_.x[k]).gap < 0) {
+      if (sink.closest(p_.x[k]).gap < 0 && !(bodies && body_of_id_[p_.id[k]] >= 0)) {
         ledger_.discharged_mass += p_.mass[k];
         p_.remove(k);
         ++ledger_.discharged;
@@ -764,6 +892,20 @@ void System::rebuild(bool sort) {
         ledger_.period_crossing_mass += wraps * p_.mass[k];
       }
     }
+  // A clump's centre of mass wraps too; each member keeps the shift that puts it where it was
+  // wrapped to (x = X + R b + shift).
+  if (s_.period > 0 && bodies && !restoring_) {
+    index_clumps();
+    for (std::size_t k = 0; k < clumps_.size(); ++k) {
+      Vec3& X = clumps_.x[k];
+      X.x() -= std::floor((X.x() - s_.period_x0) / s_.period) * s_.period;
+      const Eigen::Matrix3d R = clumps_.q[k].toRotationMatrix();
+      for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) {
+        const Real dx = p_.x[member_index_[s]].x() - X.x() - (R * clumps_.member_offset[s]).x();
+        clumps_.member_shift[s] = s_.period * std::round(dx / s_.period);
+      }
+    }
+  }
 
   const Real cell = s_.cell_factor * (2 * p_.max_radius() + s_.skin);
   auto build_grid = [&] {
@@ -780,6 +922,17 @@ void System::rebuild(bool sort) {
   }
   list_.build(p_, grid_, s_.skin, s_.period);
   const std::size_t n = p_.size();
+  if (bodies) {  // no contacts within a clump
+    std::vector<std::uint8_t> drop(list_.pairs(), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t bi = body_of_id_[p_.id[i]];
+      if (bi < 0) continue;
+      for (auto q = list_.row_start[i]; q < list_.row_start[i + 1]; ++q)
+        drop[q] = body_of_id_[p_.id[list_.partner[q]]] == bi;
+    }
+    list_.drop_pairs(drop);
+    index_clumps();
+  }
 
   // Pair histories follow the pair (owner id, partner id).
   std::vector<std::int64_t> pair_from(list_.partner.size(), -1);
@@ -839,10 +992,12 @@ void System::compute_forces() {
     rec = &record_;
     record_next_ = false;
   }
-  kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_, rec);
+  kernel_->compute(p_, list_, walls_, wall_candidates_, s_, stats_, rec,
+                   clumps_.size() ? contact_mass_.data() : nullptr);
   record_.valid = rec != nullptr;
   if (rec) record_.step = steps_;
   for (const auto& field : fields_) field(p_, time_);
+  if (clumps_.size()) gather_clump_forces();
   forces_valid_ = true;
 }
 
@@ -853,9 +1008,23 @@ void System::kick(Real half_dt) {
   Real v2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
-    p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+    if (!clumps_.size() || !is_member_[i]) {
+      p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
+      p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+    }
     v2 = std::max(v2, p_.v[i].squaredNorm());
+  }
+  const std::size_t nb = clumps_.size();
+  Real unused = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    clumps_.v[k] += half_dt / clumps_.mass[k] * clumps_.f[k];
+    clumps_.L[k] += half_dt * clumps_.tq[k];
+    const Eigen::Matrix3d R = clumps_.q[k].toRotationMatrix();
+    const Vec3 om = clumps_.omega(k);
+    for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) {
+      place_member(k, s, R, om, unused);
+      v2 = std::max(v2, p_.v[member_index_[s]].squaredNorm());
+    }
   }
   stats_.max_speed = std::sqrt(v2);
 }
@@ -874,12 +1043,37 @@ void System::step() {
   const Real lim2 = lim * lim;
   const bool same = lists_valid_ && xb.size() == n;
   int moved = 0;
+  if (!clumps_.size()) {
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
-    p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
-    p_.x[i] += dt * p_.v[i];
-    if (same) moved |= (p_.x[i] - xb[i]).squaredNorm() > lim2;
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
+      p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+      p_.x[i] += dt * p_.v[i];
+      if (same) moved |= (p_.x[i] - xb[i]).squaredNorm() > lim2;
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n > kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (is_member_[i]) continue;
+      p_.v[i] += half_dt * p_.inv_mass[i] * p_.f[i];
+      p_.w[i] += half_dt * p_.inv_inertia[i] * p_.tq[i];
+      p_.x[i] += dt * p_.v[i];
+      if (same) moved |= (p_.x[i] - xb[i]).squaredNorm() > lim2;
+    }
+    // Rigid clumps: half kick of v and L, drift of the centre, free rotation, members placed.
+    const std::size_t nb = clumps_.size();
+#pragma omp parallel for schedule(static) reduction(| : moved) if (nb > kParallelMin)
+    for (std::size_t k = 0; k < nb; ++k) {
+      clumps_.v[k] += half_dt / clumps_.mass[k] * clumps_.f[k];
+      clumps_.L[k] += half_dt * clumps_.tq[k];
+      clumps_.x[k] += dt * clumps_.v[k];
+      rotate_free(clumps_.q[k], clumps_.L[k], clumps_.inertia[k], dt);
+      const Eigen::Matrix3d R = clumps_.q[k].toRotationMatrix();
+      const Vec3 om = clumps_.omega(k);
+      Real m2 = 0;
+      for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) place_member(k, s, R, om, m2);
+      if (same) moved |= m2 > lim2;
+    }
   }
   stale_ = !same || lim <= 0 || moved != 0 ? Staleness::Stale : Staleness::Fresh;
   stats_.integrate_seconds += seconds_since(t0);
@@ -923,6 +1117,7 @@ SystemState System::save_state() const {
   st.x_build = list_.build_positions();
   st.wall_angle_build = wall_angle_build_;
   kernel_->export_contacts(p_, list_, wall_candidates_, st.contacts);
+  st.clumps = clumps_;
   return st;
 }
 
@@ -946,10 +1141,17 @@ void System::restore_state(const SystemState& st) {
   // order, without re-sorting.
   for (std::size_t k = 0; k < walls_.size(); ++k) walls_[k].motion.angle = st.wall_angle_build[k];
   next_id_ = st.next_id;
+  clumps_ = st.clumps;
+  body_of_id_.assign(next_id_, -1);
+  for (std::size_t k = 0; k < clumps_.size(); ++k)
+    for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s)
+      body_of_id_[clumps_.member_id[s]] = static_cast<std::int32_t>(k);
   built_ids_.clear();
   list_ = VerletList{};
   wall_candidates_.clear();
+  restoring_ = true;
   rebuild(false);
+  restoring_ = false;
   kernel_->import_contacts(p_, list_, wall_candidates_, st.contacts);
   for (std::size_t k = 0; k < n; ++k) {
     p_.x[k] = st.x[k];

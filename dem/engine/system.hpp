@@ -2,6 +2,9 @@
 // ties them together (velocity Verlet):
 //   half kick, drift -> move walls -> rebuild lists if stale -> forces (pairs, walls; same law)
 //   -> half kick.
+// Rigid clumps (dem/bodies/rigid_clumps.hpp) take part through their member spheres: members
+// touch other bodies' members and walls in the same force loop (never each other), their forces
+// and torques are summed onto the body, and the body's kicks, drift and rotation place them.
 // No I/O here: observers and writers read the state through const accessors.
 #pragma once
 #include <cstdint>
@@ -10,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dem/bodies/rigid_clumps.hpp"
 #include "dem/contact/contact_law.hpp"
 #include "dem/contact/rolling_resistance.hpp"
 #include "dem/core/particles.hpp"
@@ -88,7 +92,12 @@ class System {
 
   // Adds a solid sphere; returns its stable id. Counts as inserted.
   ParticleId add_particle(const Vec3& x, const Vec3& v, Real radius, Real density);
-  // Removes the particle at index k. Counts as discharged.
+  // Adds a rigid clump of the given shape (principal frame), centre of mass x, velocity v,
+  // orientation q (body -> lab), angular velocity omega and density; its members are particles
+  // (each counts as inserted) of mass m / members. Returns the clump's index.
+  std::size_t add_clump(const Vec3& x, const Vec3& v, const Quat& q, const Vec3& omega,
+                        const ClumpShape& shape, Real density);
+  // Removes the particle at index k (not a clump member). Counts as discharged.
   void discharge(std::size_t k);
   // Adds a wall. A rotating wall must be symmetric about its rotation axis or have a finite
   // sweep radius (sweep_radius), and cylinders must be coaxial with their rotation.
@@ -111,6 +120,10 @@ class System {
   const ContactRecord& contact_record() const { return record_; }
 
   const Particles& particles() const { return p_; }
+  const RigidClumps& clumps() const { return clumps_; }
+  // Translational + rotational kinetic energy [J]: of free spheres and of rigid bodies (the
+  // particle store's own sum counts clump members as loose spheres).
+  Real kinetic_energy() const;
   // For set-up and tests: after changing particles directly, the lists are rebuilt next step.
   Particles& particles_mut() {
     lists_valid_ = false;
@@ -141,6 +154,13 @@ class System {
   Real wall_motion_since_build() const;  // largest surface displacement of a turning wall [m]
   Real effective_sweep(const Wall& w) const;  // surface displacement per radian of turn [m]
   void kick(Real half_dt);
+  // Clumps: member rows, flags and contact masses from the ids (after any reorder or removal);
+  // members placed from their bodies; members' forces summed onto the bodies.
+  void index_clumps();
+  void place_member(std::size_t body, std::size_t slot, const Eigen::Matrix3d& R, const Vec3& omega,
+                    Real& moved2);
+  void gather_clump_forces();
+  void discharge_clumps_past_sinks();
 
   Particles p_;
   std::vector<Wall> walls_;
@@ -160,6 +180,12 @@ class System {
   std::vector<ParticleId> built_ids_;   // id of each index when the lists were built
   std::vector<double> wall_angle_build_;  // wall angles when the lists were built
   std::vector<std::int64_t> id_slot_;   // scratch: id -> old row / slot
+  RigidClumps clumps_;
+  std::vector<std::int32_t> body_of_id_;     // per id: its clump, or -1
+  std::vector<std::uint32_t> member_index_;  // per member slot: particle index
+  std::vector<std::uint8_t> is_member_;      // per particle index
+  std::vector<Real> contact_mass_;           // per particle index: the body's mass for members
+  bool restoring_ = false;                   // rebuild() inside restore_state()
   Ledger ledger_;
   StepStats stats_;
   ParticleId next_id_ = 0;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/bodies/rigid_clumps.hpp"
 #include "dem/core/particles.hpp"
 
 namespace fz::dem {
@@ -41,6 +42,8 @@ struct SystemState {
   std::vector<Vec3> x_build;
   std::vector<double> wall_angle_build;
   ContactHistories contacts;
+  // Rigid clumps (empty for spheres): bodies and their members, as stored.
+  RigidClumps clumps;
 };
 
 }  // namespace fz::dem

@@ -60,7 +60,25 @@ void VerletList::build(const Particles& p, const CellGrid& grid, Real skin, Real
   partner.clear();
   partner.reserve(row_start[n]);
   for (const auto& v : part) partner.insert(partner.end(), v.begin(), v.end());
+  build_reverse();
+}
 
+void VerletList::drop_pairs(const std::vector<std::uint8_t>& drop) {
+  const std::size_t n = row_start.size() - 1;
+  std::uint32_t out = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t b = row_start[i], e = row_start[i + 1];
+    row_start[i] = out;
+    for (std::uint32_t q = b; q < e; ++q)
+      if (!drop[q]) partner[out++] = partner[q];
+  }
+  row_start[n] = out;
+  partner.resize(out);
+  build_reverse();
+}
+
+void VerletList::build_reverse() {
+  const std::size_t n = row_start.size() - 1;
   rev_start.assign(n + 1, 0);
   for (auto j : partner) ++rev_start[j + 1];
   for (std::size_t i = 0; i < n; ++i) rev_start[i + 1] += rev_start[i];

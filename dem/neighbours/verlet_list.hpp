@@ -17,6 +17,10 @@ class VerletList {
   // least 2 max(R) + skin. period > 0: periodic along x with that length (minimum image).
   void build(const Particles& p, const CellGrid& grid, Real skin, Real period = 0);
 
+  // Removes the pairs q with drop[q] != 0 (pairs that may never interact: members of one rigid
+  // clump), keeping the order of the rest.
+  void drop_pairs(const std::vector<std::uint8_t>& drop);
+
   // True when some particle has moved more than skin/2 since the last build (or the number of
   // particles changed).
   bool stale(const Particles& p, Real extra_motion = 0) const;
@@ -31,6 +35,7 @@ class VerletList {
   std::vector<std::uint32_t> rev_pair;   // pair indices, ascending within each particle
 
  private:
+  void build_reverse();
   std::vector<Vec3> x_build_;
   Real skin_ = 0;
 };

@@ -55,6 +55,7 @@ std::uint64_t HopperFeed::feed(System& sys, Real turned, Real time) {
   req.density = params_.density;
   req.velocity = params_.velocity;
   req.max_attempts = params_.max_attempts;
+  req.clump = params_.clump ? &*params_.clump : nullptr;
   if (params_.mode == FeedMode::Level) {
     // Room in the layer: the pellets whose centre is in it already count against the fill.
     const auto& p = sys.particles();
@@ -63,7 +64,8 @@ std::uint64_t HopperFeed::feed(System& sys, Real turned, Real time) {
     for (std::size_t k = 0; k < p.size(); ++k) {
       const Vec3& x = p.x[k];
       if ((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all())
-        solid += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[k], 3);
+        solid += params_.clump ? p.mass[k] / params_.density  // members overlap
+                               : 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[k], 3);
     }
     const Real room = params_.level_fraction * region_volume(b) - solid;
     const Real vp = mean_mass() / params_.density;

@@ -5,6 +5,7 @@
 // inserted follows the declared rate exactly whenever there is room.
 #pragma once
 #include <cstdint>
+#include <optional>
 
 #include "dem/core/random.hpp"
 #include "dem/engine/insertion.hpp"
@@ -25,6 +26,7 @@ struct HopperFeedParams {
   Real density = 945;         // [kg/m^3]
   Vec3 velocity = Vec3::Zero();
   std::uint64_t max_attempts = 200;  // per pellet, per batch
+  std::optional<ClumpShape> clump;  // pellet shape (dem/core/clump_shape.hpp); absent: spheres
   Real level_fraction = 0.3;  // Level: fill the layer to this solid fraction (random insertion
                               // jams near 0.38)
 };
