@@ -7,11 +7,14 @@
 // 5.08 mm) as a periodic section of six turns, the 11,112 pellets of screw_pellets.data, 100 rpm,
 // dt 1e-5 s; the flight, root and barrel are feedzone's analytic walls where LIGGGHTS uses a
 // rotating STL mesh (whose tip has 0.254 mm clearance; ours has none). Prints one line per run
-// with particle-steps per second.
+// with particle-steps per second. --pellet lentil | cylinder (fall) inserts rigid clumps of the
+// same volume (dem/core/clump_shape.hpp: 3 spheres, aspect 0.6; 2 spheres, aspect 1.6) and also
+// prints pellet-steps per second.
 #include "app/cli/bench_command.hpp"
 #include "app/cli/command.hpp"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
@@ -108,7 +111,7 @@ int run_bench_command(const std::vector<std::string>& args) {
   SettleScene sc;
   std::uint64_t steps = 20000, warm = 0;
   int threads = 1;
-  std::string bed;
+  std::string bed, pellet = "sphere";
   app.add_option("scene", scene, "fall | dense | screw")
       ->check(CLI::IsMember({"fall", "dense", "screw"}));
   double rpm = 100;
@@ -126,6 +129,9 @@ int run_bench_command(const std::vector<std::string>& args) {
   app.add_option("--warm", warm, "untimed steps before timing");
   app.add_option("--threads", threads, "OpenMP threads");
   app.add_option("--particles", sc.n, "particles (fall)");
+  app.add_option("--pellet", pellet, "sphere | lentil | cylinder (fall)")
+      ->check(CLI::IsMember({"sphere", "lentil", "cylinder"}));
+  app.add_option("--height", sc.hins, "height of the insertion column [m] (fall)");
   app.add_option("--bed", bed, "LAMMPS data file of a settled bed (dense)");
   std::vector<std::string> rev(args.rbegin(), args.rend());
   try {
@@ -161,6 +167,10 @@ int run_bench_command(const std::vector<std::string>& args) {
     req.diameter = sc.d;
     req.density = sc.rho;
     req.max_attempts = 500;
+    std::optional<dem::ClumpShape> clump;
+    if (pellet == "lentil") clump = dem::lentil_clump(3, 0.6);
+    if (pellet == "cylinder") clump = dem::cylinder_clump(2, 1.6);
+    if (clump) req.clump = &*clump;
     const auto r = dem::insert_random(sys, req, rng);
     if (r.inserted != sc.n) throw std::runtime_error("could not insert all particles");
   } else {
@@ -177,6 +187,10 @@ int run_bench_command(const std::vector<std::string>& args) {
   const double setup = std::chrono::duration<double>(t0 - t_setup).count();
   const double n = static_cast<double>(sys.particles().size());
   const double rate = n * static_cast<double>(steps) / wall;
+  const std::size_t pellets = sys.clumps().size() > 0 ? sys.clumps().size() : sys.particles().size();
+  fmt::print("feedzone bench pellet={} pellets={} pellet_steps_per_s={:.4g} us_per_pellet_step={:.4g}\n",
+             pellet, pellets, static_cast<double>(pellets) * static_cast<double>(steps) / wall,
+             1e6 * wall / (static_cast<double>(pellets) * static_cast<double>(steps)));
   fmt::print(
       "feedzone bench scene={} law={} threads={} particles={} steps={} wall_s={:.3f} "
       "particle_steps_per_s={:.4g} per_core={:.4g} rebuilds={} pairs_in_list={} contacts={} "

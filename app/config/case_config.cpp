@@ -48,6 +48,7 @@ CaseConfig read_config(const Case& c) {
   CaseConfig k;
   if (c.declared("run")) k.run = read_run(c);
   if (c.declared("particles")) k.particles = read_particles(c);
+  if (c.declared("pellet")) k.pellet = read_pellet(c);
   if (c.declared("contact")) k.contact = read_contact(c);
   if (c.declared("barrel")) k.barrel = read_barrel(c);
   if (c.declared("screw")) k.screw = read_screw(c);

@@ -18,6 +18,7 @@
 #include "coupling/feed_section.hpp"
 #include "coupling/transition/transition_detector.hpp"
 #include "dem/boundaries/back_pressure.hpp"
+#include "dem/core/clump_shape.hpp"
 #include "dem/core/vec3.hpp"
 #include "dem/sources/hopper_feed.hpp"
 #include "dem/walls/helical_flight.hpp"
@@ -48,6 +49,12 @@ struct ParticlesConfig {
   fz::dem::Vec3 velocity;              // initial [m/s]
 };
 ParticlesConfig read_particles(const Case& c);
+
+// [pellet]
+struct PelletConfig {
+  std::optional<fz::dem::ClumpShape> clump;  // unit scale; absent: spheres
+};
+PelletConfig read_pellet(const Case& c);
 
 // [contact]
 struct ContactConfig {
@@ -234,6 +241,7 @@ struct CaseConfig {
   // A section the case does not declare (and that has no defaults to stand for it) is absent.
   std::optional<RunConfig> run;
   std::optional<ParticlesConfig> particles;
+  PelletConfig pellet;
   std::optional<ContactConfig> contact;
   std::optional<BarrelConfig> barrel;
   std::optional<ScrewConfig> screw;

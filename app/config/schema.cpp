@@ -11,6 +11,7 @@ namespace fz::coupling {
 
 SectionSpec run_section();
 SectionSpec particles_section();
+SectionSpec pellet_section();
 SectionSpec initial_section();
 SectionSpec insert_section();
 SectionSpec contact_section();
@@ -40,6 +41,7 @@ const std::vector<SectionSpec>& schema() {
   static const std::vector<SectionSpec> table = {
       run_section(),
       particles_section(),
+      pellet_section(),
       initial_section(),
       insert_section(),
       contact_section(),

@@ -278,7 +278,7 @@ void Measurements::observe(const dem::System& sys, const ExtruderScene* ex) {
   put("screw_turns", turned_ / (2 * kPi));
   put("screw_speed_rpm", ex ? ex->rpm_now : 0.0);
   put("pellets_in_domain", static_cast<double>(n));
-  put("kinetic_energy_J", p.kinetic_energy());
+  put("kinetic_energy_J", sys.kinetic_energy());
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   double flow = nan, beyond = nan;

@@ -181,6 +181,23 @@ void write_file(const fs::path& tmp, const dem::SystemState& st, const Checkpoin
     w.vector(walls.get(), "patch", c.wall_patch, "");
     w.dataset(walls.get(), "values", c.wall_values.data(), c.wall_index.size(), nf, "see fields");
   }
+  if (const auto& c = st.clumps; c.size() > 0) {  // rigid clumps (dem/bodies/rigid_clumps.hpp)
+    const h5::Group g = w.group(root, "clumps");
+    w.vec3s(g.get(), "x", c.x, "m");
+    w.vec3s(g.get(), "v", c.v, "m/s");
+    w.vec3s(g.get(), "L", c.L, "kg m^2/s");
+    w.vec3s(g.get(), "f", c.f, "N");
+    w.vec3s(g.get(), "tq", c.tq, "N m");
+    std::vector<double> q;
+    for (const auto& r : c.q) q.insert(q.end(), {r.w(), r.x(), r.y(), r.z()});
+    w.dataset(g.get(), "q", q.data(), c.size(), 4, "w x y z");
+    w.vector(g.get(), "mass", c.mass, "kg");
+    w.vec3s(g.get(), "inertia", c.inertia, "kg m^2");
+    w.vector(g.get(), "first", c.first, "");
+    w.vector(g.get(), "member_id", c.member_id, "");
+    w.vec3s(g.get(), "member_offset", c.member_offset, "m");
+    w.vector(g.get(), "member_shift", c.member_shift, "m");
+  }
   {
     const h5::Group g = w.group(root, "generator");
     w.attr(g.get(), "in_use", std::int64_t{meta.rng_in_use ? 1 : 0});
@@ -485,6 +502,33 @@ CheckpointData read_file(const fs::path& file) {
       if (c.wall_index[k] >= st.wall_angle.size())
         r.fail(fmt::format("/contacts/walls/wall[{}] = {} but the file has {} walls", k,
                            c.wall_index[k], st.wall_angle.size()));
+  }
+  if (H5Lexists(root, "clumps", H5P_DEFAULT) > 0) {
+    auto& c = st.clumps;
+    const h5::Group g = r.group(root, "clumps", "/clumps");
+    const hid_t p = g.get();
+    const std::size_t n = r.dataset(p, "mass", "/clumps/mass", Reader::kAny, 0, c.mass);
+    r.vec3s(p, "x", "/clumps/x", n, c.x);
+    r.vec3s(p, "v", "/clumps/v", n, c.v);
+    r.vec3s(p, "L", "/clumps/L", n, c.L);
+    r.vec3s(p, "f", "/clumps/f", n, c.f);
+    r.vec3s(p, "tq", "/clumps/tq", n, c.tq);
+    r.vec3s(p, "inertia", "/clumps/inertia", n, c.inertia);
+    std::vector<double> q;
+    r.dataset(p, "q", "/clumps/q", n, 4, q);
+    c.q.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      c.q.emplace_back(q[4 * k], q[4 * k + 1], q[4 * k + 2], q[4 * k + 3]);
+    r.dataset(p, "first", "/clumps/first", n + 1, 0, c.first);
+    const std::size_t m =
+        r.dataset(p, "member_id", "/clumps/member_id", Reader::kAny, 0, c.member_id);
+    r.vec3s(p, "member_offset", "/clumps/member_offset", m, c.member_offset);
+    r.dataset(p, "member_shift", "/clumps/member_shift", m, 0, c.member_shift);
+    if (c.first.front() != 0 || c.first.back() != m ||
+        !std::is_sorted(c.first.begin(), c.first.end()))
+      r.fail("/clumps/first does not index /clumps/member_id");
+    for (auto id : c.member_id)
+      if (id >= st.next_id) r.fail(fmt::format("clump member id {} is not below next_id", id));
   }
   {
     const h5::Group g = r.group(root, "generator", "/generator");

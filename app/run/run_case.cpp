@@ -212,7 +212,7 @@ int run_case(const Case& c, const RunOptions& opt) {
           checkpoints.at(sys, ke_max, false);
           continue;
         }
-        const double ke = sys.particles().kinetic_energy();
+        const double ke = sys.kinetic_energy();
         ke_max = std::max(ke_max, ke);
         progress.line(sys, ke, scene);
         if (periodic) checkpoints.at(sys, ke_max, false);
@@ -352,7 +352,7 @@ int run_case(const Case& c, const RunOptions& opt) {
       s.set("contacts_final", sys.stats().contacts);
       s.set("wall_contacts_final", sys.stats().wall_contacts);
     }
-    s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
+    s.set("kinetic_energy_final_J", sys.kinetic_energy());
     s.set("kinetic_energy_max_J", ke_max);
     checkpoints.at(sys, ke_max, true);  // every finished run ends with DIR/checkpoint.h5
     s.set("state_hash", state_hash(sys.particles()));

@@ -41,7 +41,7 @@ void settle(dem::System& sys, const ExtruderScene& ex, double settle_time, Summa
     sys.walls_mut()[ex.screw_walls[k]].motion.omega = omega[k];
   const auto np = sys.particles().size();
   s.set("settled_kinetic_energy_per_pellet_J",
-        np ? sys.particles().kinetic_energy() / static_cast<double>(np) : 0.0);
+        np ? sys.kinetic_energy() / static_cast<double>(np) : 0.0);
   dem::SystemState st = sys.save_state();
   st.time = 0;
   st.steps = 0;

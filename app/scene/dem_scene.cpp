@@ -212,6 +212,7 @@ DemScene build_dem_scene(const Case& c) {
   req.density = particles.density;
   req.velocity = particles.velocity;
   req.max_attempts = k.insert->max_attempts;
+  if (k.pellet.clump) req.clump = &*k.pellet.clump;  // [pellet]: rigid clumps
   const double fraction = insert_fraction(c);
   dem::Random rng(run.seed);
   const auto placed = dem::insert_random(scene.system, req, rng);

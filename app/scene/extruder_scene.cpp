@@ -172,6 +172,7 @@ void build_extruder(const Case& c, DemScene& scene) {
     f.density = rho;
     f.velocity = feed.velocity;
     f.max_attempts = feed.max_attempts;
+    f.clump = k.pellet.clump;  // [pellet]: rigid clumps
     ex->feed.emplace(f, seed);
     ex->feed_interval = feed.interval_steps;
     ex->mean_pellet_mass = ex->feed->mean_mass();
@@ -250,7 +251,7 @@ void ExtruderScene::advance(dem::System& sys, std::uint64_t n, Measurements* m) 
     if (prefill && stopped && steps_run % settle_interval == 0 &&
         sys.time() - stop_time >= min_settle_time) {
       const auto np = sys.particles().size();
-      if (np > 0 && sys.particles().kinetic_energy() / static_cast<double>(np) < settle_energy) {
+      if (np > 0 && sys.kinetic_energy() / static_cast<double>(np) < settle_energy) {
         settled = true;
         settled_time = sys.time();
         guard.check(sys);
@@ -355,7 +356,7 @@ void ExtruderScene::summarise(const dem::System& sys, Summary& s) const {
     p.set("settled_at_s", settled ? settled_time : -1.0);
     const auto np = sys.particles().size();
     p.set("kinetic_energy_per_pellet_J",
-          np ? sys.particles().kinetic_energy() / static_cast<double>(np) : 0.0);
+          np ? sys.kinetic_energy() / static_cast<double>(np) : 0.0);
     p.set("threshold_J", settle_energy);
     p.set("checkpoint", checkpoint_name);
     s.set("prefill", p);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -358,9 +359,11 @@ ClumpShape cylinder_clump(int spheres, Real aspect) {
   // Length (n - 1) s + 2r, diameter 2r: s = 2r (aspect - 1) / (n - 1); overlapping needs s < 2r.
   const Real hi = std::min<Real>(3, 0.95 * spheres + 0.05);
   if (!(aspect >= 1.05 && aspect <= hi))
-    throw std::invalid_argument("cylinder clump: aspect (length / diameter) in [1.05, " +
-                                std::to_string(hi) + "] for " + std::to_string(spheres) +
-                                " spheres");
+  {
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "cylinder clump: aspect (length / diameter) in [1.05, %.2f] for %d spheres", hi, spheres);
+    throw std::invalid_argument(msg);
+  }
   const Real s = 2 * (aspect - 1) / (spheres - 1);
   std::vector<Vec3> c;
   for (int k = 0; k < spheres; ++k) c.emplace_back(k * s, 0, 0);
