@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dem/engine/free_space_grid.hpp"
@@ -46,6 +48,21 @@ InsertResult insert_random(System& sys, const InsertRequest& req, Random& rng) {
 
   InsertResult res;
   if (req.clump) {
+    // The largest clump must fit the region whole (sample() draws its centre inset by its reach).
+    const Real reach =
+        req.clump->scaled_to_volume(4.0 / 3.0 * std::numbers::pi * rmax * rmax * rmax).bounding_radius;
+    const bool fits = std::visit(
+        [&](const auto& g) {
+          using G = std::decay_t<decltype(g)>;
+          if constexpr (std::is_same_v<G, BoxRegion>)
+            return (g.hi - g.lo).minCoeff() > 2 * reach;
+          else
+            return g.radius > reach && g.height > 2 * reach;
+        },
+        req.region);
+    if (!fits)
+      throw std::invalid_argument("insert: the region is smaller than a clump pellet (reach " +
+                                  std::to_string(reach) + " m from its centre)");
     for (std::uint64_t n = 0; n < req.count; ++n) {
       const Real rad = 0.5 * req.diameter * (1 + req.spread * rng.uniform(-1, 1));
       const ClumpShape shape = req.clump->scaled_to_volume(4.0 / 3.0 * std::numbers::pi * rad * rad * rad);
