@@ -52,10 +52,16 @@ void rotate_free(Quat& q, const Vec3& L, const Vec3& I, Real h) {
   // Exact flow of H_a = Lb_a^2 / (2 I_a) for a time t: the body turns about its axis a by
   // phi = t Lb_a / I_a, and Lb (seen from the body) turns by -phi about the same axis.
   auto turn = [&](int a, Real t) {
-    const Real phi = t * Lb[a] / I[a];
-    const Vec3 axis = Vec3::Unit(a);
-    q = q * Quat(Eigen::AngleAxis<Real>(phi, axis));
-    Lb = Eigen::AngleAxis<Real>(-phi, axis) * Lb;
+    const Real half = 0.5 * t * Lb[a] / I[a];
+    const Real ch = std::cos(half), sh = std::sin(half);
+    const Real c = ch * ch - sh * sh, s = 2 * sh * ch;  // of the full angle
+    Vec3 e = Vec3::Zero();
+    e[a] = sh;
+    q = q * Quat(ch, e.x(), e.y(), e.z());
+    const int b = (a + 1) % 3, d = (a + 2) % 3;
+    const Real lb = Lb[b], ld = Lb[d];
+    Lb[b] = c * lb + s * ld;
+    Lb[d] = -s * lb + c * ld;
   };
   turn(0, 0.5 * h);
   turn(1, 0.5 * h);

@@ -1014,16 +1014,18 @@ void System::kick(Real half_dt) {
     }
     v2 = std::max(v2, p_.v[i].squaredNorm());
   }
+  // Clumps: the second half kick, and the members' velocities and spins (positions unchanged).
   const std::size_t nb = clumps_.size();
-  Real unused = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     clumps_.v[k] += half_dt / clumps_.mass[k] * clumps_.f[k];
     clumps_.L[k] += half_dt * clumps_.tq[k];
     const Eigen::Matrix3d R = clumps_.q[k].toRotationMatrix();
-    const Vec3 om = clumps_.omega(k);
+    const Vec3 om = R * (R.transpose() * clumps_.L[k]).cwiseQuotient(clumps_.inertia[k]);
     for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) {
-      place_member(k, s, R, om, unused);
-      v2 = std::max(v2, p_.v[member_index_[s]].squaredNorm());
+      const std::uint32_t i = member_index_[s];
+      p_.v[i] = clumps_.v[k] + om.cross(R * clumps_.member_offset[s]);
+      p_.w[i] = om;
+      v2 = std::max(v2, p_.v[i].squaredNorm());
     }
   }
   stats_.max_speed = std::sqrt(v2);
@@ -1069,7 +1071,7 @@ void System::step() {
       clumps_.x[k] += dt * clumps_.v[k];
       rotate_free(clumps_.q[k], clumps_.L[k], clumps_.inertia[k], dt);
       const Eigen::Matrix3d R = clumps_.q[k].toRotationMatrix();
-      const Vec3 om = clumps_.omega(k);
+      const Vec3 om = R * (R.transpose() * clumps_.L[k]).cwiseQuotient(clumps_.inertia[k]);
       Real m2 = 0;
       for (auto s = clumps_.first[k]; s < clumps_.first[k + 1]; ++s) place_member(k, s, R, om, m2);
       if (same) moved |= m2 > lim2;
