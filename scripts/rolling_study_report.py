@@ -86,7 +86,9 @@ for d in sorted(glob.glob(os.path.join(runs_dir, "*", "summary.json"))):
         coord = float(np.mean(ts["coordination_mean"][:][w]))
     omega_s = 2 * math.pi * rpm / 60.0  # the screw turns at -omega_s about +x
     snap_turns = case_value(res, "output", "snapshot_every_turns", 1.0)
-    corot, vax = [], []
+    corot, vax, c_barrel, c_root = [], [], [], []
+    R_b = 0.5 * geo["D"]
+    R_r = R_b - H
     for snap in sorted(glob.glob(os.path.join(run, "snapshots", "snapshot_*.h5"))):
         with h5py.File(snap) as f:
             x = f["pellets/position"][:]
@@ -99,6 +101,14 @@ for d in sorted(glob.glob(os.path.join(runs_dir, "*", "summary.json"))):
         r2 = x[:, 1] ** 2 + x[:, 2] ** 2
         wx = (x[:, 1] * v[:, 2] - x[:, 2] * v[:, 1]) / r2
         corot.append(float(np.mean(wx)) / (-omega_s))
+        # The layers one pellet diameter thick at the barrel and at the root: how much of the
+        # screw's speed the pellets there carry (0 at the barrel: no slip there; 1 at the root).
+        r = np.sqrt(r2)
+        outer, inner = r > R_b - dia, r < R_r + dia
+        if outer.any():
+            c_barrel.append(float(np.mean(wx[outer])) / (-omega_s))
+        if inner.any():
+            c_root.append(float(np.mean(wx[inner])) / (-omega_s))
         vax.append(float(np.mean(v[:, 0])) / (geo["lead"] * rpm / 60.0))
     rho_b = RHO_S * packing
     dm, dm_theta, pd = plug_open_discharge(H, rpm, rho_b, "darnell_mol", **geo)
@@ -106,17 +116,19 @@ for d in sorted(glob.glob(os.path.join(runs_dir, "*", "summary.json"))):
                      se=o["standard_error_kg_per_h"], steady=o["steady"], drift=o["drift_kg_per_h"],
                      drift_se=o["drift_standard_error_kg_per_h"], packing=packing,
                      coord=coord, corot=np.mean(corot) if corot else float('nan'),
-                     vax=np.mean(vax) if vax else float('nan'), dm=dm, dm_theta=dm_theta,
+                     vax=np.mean(vax) if vax else float('nan'),
+                     c_barrel=np.mean(c_barrel) if c_barrel else float('nan'),
+                     c_root=np.mean(c_root) if c_root else float('nan'), dm=dm, dm_theta=dm_theta,
                      pd=pd, wall=s["wall_seconds"], snaps=len(corot)))
 
 rows.sort(key=lambda r: (r["rpm"], r["d"], r["H"], r["mr"]))
-md = ["| run | rpm | H [mm] | d [mm] | H/d | mu_r | output [kg/h] ± se | drift across the window [kg/h] ± se | packing | Z | co-rotation | v_x / (lead N) | Darnell-Mol [kg/h] (theta) | DEM / DM | wall [s] |",
+md = ["| run | rpm | H [mm] | d [mm] | H/d | mu_r | output [kg/h] ± se | drift across the window [kg/h] ± se | packing | Z | co-rotation: bed, barrel layer, root layer | v_x / (lead N) | Darnell-Mol [kg/h] (theta) | DEM / DM | wall [s] |",
       "|---|---:|---:|---:|---:|---:|---|---|---:|---:|---:|---:|---|---:|---:|"]
 for r in rows:
     out_s = "null" if r["out"] is None else f'{r["out"]:.1f} ± {r["se"]:.1f}'
     drift_s = "" if r["drift"] is None else f'{r["drift"]:+.1f} ± {r["drift_se"]:.1f}' + (" (steady)" if r["steady"] else "")
     ratio = "" if r["out"] is None else f'{r["out"] / r["dm"]:.2f}'
-    md.append(f'| {r["name"]} | {r["rpm"]:.0f} | {1e3 * r["H"]:.2f} | {1e3 * r["d"]:.0f} | {r["Hd"]:.2f} | {r["mr"]:.2f} | {out_s} | {drift_s} | {r["packing"]:.3f} | {r["coord"]:.2f} | {r["corot"]:.3f} | {r["vax"]:.3f} | {r["dm"]:.1f} ({r["dm_theta"]:.1f}°) | {ratio} | {r["wall"]:.0f} |')
+    md.append(f'| {r["name"]} | {r["rpm"]:.0f} | {1e3 * r["H"]:.2f} | {1e3 * r["d"]:.0f} | {r["Hd"]:.2f} | {r["mr"]:.2f} | {out_s} | {drift_s} | {r["packing"]:.3f} | {r["coord"]:.2f} | {r["corot"]:.3f}, {r["c_barrel"]:.3f}, {r["c_root"]:.3f} | {r["vax"]:.3f} | {r["dm"]:.1f} ({r["dm_theta"]:.1f}°) | {ratio} | {r["wall"]:.0f} |')
 open(os.path.join(out, "rolling_study.md"), "w").write("\n".join(md) + "\n")
 json.dump(rows, open(os.path.join(out, "rolling_study.json"), "w"), indent=1, default=float)
 print("\n".join(md))

@@ -550,7 +550,7 @@ def main():
     P("")
     P('## Rolling resistance and the pour')
     P('')
-    P("Rolling resistance (`contact.rolling_friction`, `contact.wall_rolling_friction`, docs/contact-laws.md) is off in every run above (mu_r = 0: the seed's spheres roll freely). Its measured effect on `cases/pour.toml` (epsd, the same mu_r on pellets and walls): the poured bulk density falls from 549.2 kg/m³ (mu_r 0) to 546.0 (0.1) and 538.0 (0.3), -2 %; the core packing from 0.623 to 0.611 and 0.610. The table and the calibration procedure are in docs/contact-laws.md; mu_r is a pellet property to be measured with a pour or a heap, never fitted to an extruder's output. Its effect on the Table 3 output is not measured yet.")
+    P("Rolling resistance (`contact.rolling_friction`, `contact.wall_rolling_friction`, docs/contact-laws.md) is off in every run above (mu_r = 0: the seed's spheres roll freely). Its measured effect on `cases/pour.toml` (epsd, the same mu_r on pellets and walls): the poured bulk density falls from 549.2 kg/m³ (mu_r 0) to 546.0 (0.1) and 538.0 (0.3), -2 %; the core packing from 0.623 to 0.611 and 0.610. The table and the calibration procedure are in docs/contact-laws.md; mu_r is a pellet property to be measured with a pour or a heap, never fitted to an extruder's output. Its effect on the Table 3 output (from the pre-fill) is not measured yet; its effect on the conveying of a full channel of the same screw is measured below ("Rolling resistance, channel depth and pellet size").")
     P('')
     P("## What the paper does not give: our choices")
     P("")
