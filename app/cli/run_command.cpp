@@ -25,7 +25,8 @@ void declare_run(CLI::App& sub, CommandArgs& a) {
       ->type_name("FILE.h5");
   sub.add_option("--resume", a.resume,
                  "Continue the stopped run whose output folder is DIR (from DIR.partial/"
-                 "checkpoint.h5) with its own case, to its original end")
+                 "checkpoint.h5) with its own case, to its original end; with --set "
+                 "run.duration=T a stopped or finished run goes on to the later end T")
       ->type_name("DIR");
 }
 int run_run(const CommandArgs& a) {
@@ -36,12 +37,12 @@ int run_run(const CommandArgs& a) {
     std::vector<std::string> refused;
     if (!a.case_file.empty()) refused.push_back("a CASE");
     if (!a.from.empty()) refused.push_back("--from");
-    if (!a.sets.empty()) refused.push_back("--set");
     if (!a.out.empty()) refused.push_back("--out");
     if (!refused.empty())
       throw InputError({fmt::format(
           "run --resume {} continues the run with its own case and output folder: it takes no {}",
           a.resume, fmt::join(refused, ", "))});
+    opt.resume_sets = a.sets;  // only run.duration, to a later end (resume_run says so)
     return resume_run(a.resume, opt);
   }
   if (a.case_file.empty())

@@ -152,7 +152,7 @@ void check_measuring_sections(const Case& c, const dem::HelicalFrame& frame,
 
 Measurements::Measurements(const Case& c, const dem::System& sys, const ExtruderScene* ex,
                            double t_begin, double t_end)
-    : t_begin_(t_begin), t_end_(t_end) {
+    : t_begin_(t_begin), t_end_(t_end), dt_(sys.settings().dt) {
   const CaseConfig k = read_config(c);
   const OutputConfig& o = k.output;
   every_rad_ = o.observe_every_deg * kPi / 180;
@@ -694,17 +694,52 @@ void Measurements::finish(const dem::System& sys, const ExtruderScene* ex, Summa
   }
 }
 
+namespace {
+
+// A transition window's scalars under their checkpoint names (unit in the name).
+constexpr std::pair<const char*, double TransitionWindows::WindowState::*> kWindowReals[] = {
+    {"time_first_s", &TransitionWindows::WindowState::time_first},
+    {"time_last_s", &TransitionWindows::WindowState::time_last},
+    {"mass_first_kg", &TransitionWindows::WindowState::mass_first},
+    {"mass_last_kg", &TransitionWindows::WindowState::mass_last},
+    {"turns_first", &TransitionWindows::WindowState::turns_first},
+    {"turns_last", &TransitionWindows::WindowState::turns_last},
+};
+
+}  // namespace
+
+// The observers' scalar state under its checkpoint names (unit in the name), reals then counts.
+template <class Self, class F>
+void Measurements::each_saved_scalar(Self& self, F&& f) {
+  f("obs.turned_rad", self.turned_);
+  f("obs.idle_s", self.idle_);
+  f("obs.next_snapshot_rad", self.next_snapshot_rad_);
+  f("obs.window_start_s", self.window_start_);
+  f("obs.flow_mass_prev_kg", self.flow_mass_prev_);
+  f("obs.flow_time_prev_s", self.flow_time_prev_);
+  f("obs.window_mass0_kg", self.window_mass0_);
+  f("obs.window_time0_s", self.window_time0_);
+  f("obs.window_mass1_kg", self.window_mass1_);
+  f("obs.window_time1_s", self.window_time1_);
+  f("obs.torque_sum_prev_Nms", self.torque_sum_prev_);
+  f("obs.power_sum_prev_J", self.power_sum_prev_);
+  f("obs.time_prev_s", self.time_prev_);
+  f("obs.speed_interval_max_m_s", self.speed_interval_max_);
+  f("obs.speed_run_max_m_s", self.speed_run_max_);
+  f("obs.speed_run_max_time_s", self.speed_run_max_time_);
+  f("obs.first", self.first_);
+  f("obs.flow_prev_valid", self.flow_prev_valid_);
+  f("obs.window_open", self.window_open_);
+  f("obs.coord_window_observations", self.coord_window_n_);
+}
+
 void Measurements::save(CheckpointMeta& m) const {
-  m.reals["obs.turned_rad"] = turned_;
-  m.reals["obs.idle_s"] = idle_;
-  m.reals["obs.next_snapshot_rad"] = next_snapshot_rad_;
-  m.integers["obs.first"] = first_ ? 1 : 0;
-  m.arrays["obs.flow"] = {flow_mass_prev_, flow_time_prev_, flow_prev_valid_ ? 1.0 : 0.0,
-                          window_mass0_,   window_time0_,   window_mass1_,
-                          window_time1_,   window_open_ ? 1.0 : 0.0,
-                          torque_sum_prev_, power_sum_prev_, time_prev_,
-                          static_cast<double>(coord_window_n_)};
-  m.arrays["obs.speed"] = {speed_interval_max_, speed_run_max_, speed_run_max_time_};
+  each_saved_scalar(*this, [&](const char* name, const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>)
+      m.reals[name] = v;
+    else
+      m.integers[name] = static_cast<std::int64_t>(v);
+  });
   m.arrays["obs.times"] = times_;
   for (std::size_t k = 0; k < kNSeries; ++k) m.arrays[std::string("obs.series.") + kSeries[k].name] = series_[k];
   m.arrays["obs.packing_by_turn"] = packing_by_turn_;
@@ -712,21 +747,19 @@ void Measurements::save(CheckpointMeta& m) const {
   m.arrays["obs.coord_window"] = coord_window_;
   if (along_) m.arrays["obs.along"] = along_->save_sums();
   if (across_) m.arrays["obs.across"] = across_->save_sums();
-  m.reals["obs.window_start_s"] = window_start_;
   if (windows_) {
-    // Per window (complete ones, then the one being filled): time, mass, turns at the first and
-    // last observation; the profiles' sums under their own names.
+    // Per window (complete ones, oldest first, then the one being filled): its scalars and the
+    // profile's sums, under the window's name.
     const auto ws = windows_->save();
-    std::vector<double> meta = {static_cast<double>(ws.complete.size()), ws.filling ? 1.0 : 0.0};
+    m.integers["obs.windows.complete"] = static_cast<std::int64_t>(ws.complete.size());
+    m.integers["obs.windows.filling"] = ws.filling ? 1 : 0;
     auto put = [&](const TransitionWindows::WindowState& w, const std::string& name) {
-      meta.insert(meta.end(), {w.time_first, w.time_last, w.mass_first, w.mass_last,
-                               w.turns_first, w.turns_last});
+      for (const auto& [field, member] : kWindowReals) m.reals[name + "." + field] = w.*member;
       m.arrays[name] = w.sums;
     };
     for (std::size_t k = 0; k < ws.complete.size(); ++k)
       put(ws.complete[k], fmt::format("obs.window.{}", k));
     if (ws.filling) put(*ws.filling, "obs.window.now");
-    m.arrays["obs.windows"] = std::move(meta);
   }
 }
 
@@ -745,11 +778,96 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
       throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
     return it->second;
   };
-  turned_ = real("obs.turned_rad");
-  idle_ = real("obs.idle_s");
-  next_snapshot_rad_ = real("obs.next_snapshot_rad");
+  auto integer = [&](const std::string& k) {
+    const auto it = m.integers.find(k);
+    if (it == m.integers.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
+    return it->second;
+  };
+  const double own_start = window_start_;  // this run's, from its span
+  if (m.reals.count("obs.flow_mass_prev_kg")) {
+    each_saved_scalar(*this, [&](const char* name, auto& v) {
+      using T = std::decay_t<decltype(v)>;
+      if constexpr (std::is_same_v<T, double>)
+        v = real(name);
+      else if constexpr (std::is_same_v<T, bool>)
+        v = integer(name) != 0;
+      else
+        v = static_cast<T>(integer(name));
+    });
+  } else {
+    restore_format2_scalars(m, file);
+  }
+  times_ = array("obs.times");
+  for (std::size_t k = 0; k < kNSeries; ++k) {
+    const std::string key = std::string("obs.series.") + kSeries[k].name;
+    // A checkpoint written before the speed column existed: its earlier rows are unknown (NaN).
+    if (k == series_index("max_pellet_speed_m_s") && !m.arrays.count(key))
+      series_[k].assign(times_.size(), std::numeric_limits<double>::quiet_NaN());
+    else
+      series_[k] = array(key);
+  }
+  packing_by_turn_ = array("obs.packing_by_turn");
+  coord_start_ = array("obs.coord_start");
+  coord_window_ = array("obs.coord_window");
+  if (along_) along_->load_sums(array("obs.along"));
+  if (across_) across_->load_sums(array("obs.across"));
+  if (windows_) {
+    TransitionWindows::State ws;
+    if (m.arrays.count("obs.windows")) {
+      ws = format2_windows(m, file);
+    } else {
+      auto take = [&](const std::string& name) {
+        TransitionWindows::WindowState w;
+        for (const auto& [field, member] : kWindowReals) w.*member = real(name + "." + field);
+        w.sums = array(name);
+        return w;
+      };
+      const auto n = static_cast<std::size_t>(integer("obs.windows.complete"));
+      for (std::size_t k = 0; k < n; ++k) ws.complete.push_back(take(fmt::format("obs.window.{}", k)));
+      if (integer("obs.windows.filling") != 0) ws.filling = take("obs.window.now");
+    }
+    windows_->restore(ws);
+  }
+  // A run extended to a later end (run --resume --set run.duration) has its averaging window
+  // start later than the one saved: while no observation has reached that start the window
+  // restarts there, as a run straight to the new end has it; past it, the saved start stays.
+  if (own_start > window_start_) {
+    if (times_.empty() || times_.back() < own_start - 0.5 * dt_)
+      restart_averaging(own_start);
+    else
+      fmt::print(stderr,
+                 "feedzone: note: the averaging window keeps its start t = {:.6g} s; a run "
+                 "straight to the new end starts it at t = {:.6g} s, which this run has passed\n",
+                 window_start_, own_start);
+  }
+}
+
+// Checkpoint format 2 kept the interval and window scalars in two positional arrays (obs.flow:
+// 12 values, obs.speed: 3) and the windows' scalars in one (obs.windows); format 3 names each.
+// A format-2 checkpoint is still resumed: its arrays are read here.
+void Measurements::restore_format2_scalars(const CheckpointMeta& m,
+                                           const std::filesystem::path& file) {
+  const auto find = [&](const char* k) -> const std::vector<double>& {
+    const auto it = m.arrays.find(k);
+    if (it == m.arrays.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
+                                    "older feedzone?)",
+                                    file.string(), k)});
+    return it->second;
+  };
+  const auto value = [&](const std::map<std::string, double>& map, const char* k) {
+    const auto it = map.find(k);
+    if (it == map.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
+    return it->second;
+  };
+  turned_ = value(m.reals, "obs.turned_rad");
+  idle_ = value(m.reals, "obs.idle_s");
+  next_snapshot_rad_ = value(m.reals, "obs.next_snapshot_rad");
+  if (const auto it = m.reals.find("obs.window_start_s"); it != m.reals.end()) window_start_ = it->second;
   first_ = m.integers.at("obs.first") != 0;
-  const auto& f = array("obs.flow");
+  const auto& f = find("obs.flow");
   if (f.size() != 12) throw InputError({fmt::format("{}: observer state obs.flow is damaged", file.string())});
   flow_mass_prev_ = f[0];
   flow_time_prev_ = f[1];
@@ -763,43 +881,34 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
   power_sum_prev_ = f[9];
   time_prev_ = f[10];
   coord_window_n_ = static_cast<std::size_t>(f[11]);
-  times_ = array("obs.times");
-  for (std::size_t k = 0; k < kNSeries; ++k) {
-    const std::string key = std::string("obs.series.") + kSeries[k].name;
-    // A checkpoint written before the speed column existed: its earlier rows are unknown (NaN).
-    if (k == series_index("max_pellet_speed_m_s") && !m.arrays.count(key))
-      series_[k].assign(times_.size(), std::numeric_limits<double>::quiet_NaN());
-    else
-      series_[k] = array(key);
-  }
   if (const auto it = m.arrays.find("obs.speed"); it != m.arrays.end() && it->second.size() == 3) {
     speed_interval_max_ = it->second[0];
     speed_run_max_ = it->second[1];
     speed_run_max_time_ = it->second[2];
   }
-  packing_by_turn_ = array("obs.packing_by_turn");
-  coord_start_ = array("obs.coord_start");
-  coord_window_ = array("obs.coord_window");
-  if (along_) along_->load_sums(array("obs.along"));
-  if (across_) across_->load_sums(array("obs.across"));
-  if (const auto it = m.reals.find("obs.window_start_s"); it != m.reals.end())
-    window_start_ = it->second;
-  if (windows_) {
-    const auto& meta = array("obs.windows");
-    const auto n = meta.size() >= 2 ? static_cast<std::size_t>(meta[0]) : 0;
-    const bool now = meta.size() >= 2 && meta[1] != 0;
-    if (meta.size() != 2 + 6 * (n + (now ? 1 : 0)))
-      throw InputError({fmt::format("{}: observer state obs.windows is damaged", file.string())});
-    auto take = [&](std::size_t k, const std::string& name) {
-      return TransitionWindows::WindowState{meta[2 + 6 * k], meta[3 + 6 * k], meta[4 + 6 * k],
-                                            meta[5 + 6 * k], meta[6 + 6 * k], meta[7 + 6 * k],
-                                            array(name)};
-    };
-    TransitionWindows::State ws;
-    for (std::size_t k = 0; k < n; ++k) ws.complete.push_back(take(k, fmt::format("obs.window.{}", k)));
-    if (now) ws.filling = take(n, "obs.window.now");
-    windows_->restore(ws);
-  }
+}
+
+TransitionWindows::State Measurements::format2_windows(const CheckpointMeta& m,
+                                                       const std::filesystem::path& file) const {
+  const auto& meta = m.arrays.at("obs.windows");
+  const auto n = meta.size() >= 2 ? static_cast<std::size_t>(meta[0]) : 0;
+  const bool now = meta.size() >= 2 && meta[1] != 0;
+  if (meta.size() != 2 + 6 * (n + (now ? 1 : 0)))
+    throw InputError({fmt::format("{}: observer state obs.windows is damaged", file.string())});
+  auto take = [&](std::size_t k, const std::string& name) {
+    const auto it = m.arrays.find(name);
+    if (it == m.arrays.end())
+      throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
+                                    "older feedzone?)",
+                                    file.string(), name)});
+    return TransitionWindows::WindowState{meta[2 + 6 * k], meta[3 + 6 * k], meta[4 + 6 * k],
+                                          meta[5 + 6 * k], meta[6 + 6 * k], meta[7 + 6 * k],
+                                          it->second};
+  };
+  TransitionWindows::State ws;
+  for (std::size_t k = 0; k < n; ++k) ws.complete.push_back(take(k, fmt::format("obs.window.{}", k)));
+  if (now) ws.filling = take(n, "obs.window.now");
+  return ws;
 }
 
 }  // namespace fz::coupling

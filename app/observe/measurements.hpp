@@ -105,13 +105,20 @@ class Measurements {
 
  private:
   double phase(double turned, double idle) const;
+  // The scalar state a checkpoint carries, each with its name: f(name, member&).
+  template <class Self, class F>
+  static void each_saved_scalar(Self& self, F&& f);
+  // Checkpoint format 2's positional arrays (read, never written).
+  void restore_format2_scalars(const CheckpointMeta& m, const std::filesystem::path& file);
+  TransitionWindows::State format2_windows(const CheckpointMeta& m,
+                                           const std::filesystem::path& file) const;
   void observe(const dem::System& sys, const ExtruderScene* ex);
   void snapshot(const dem::System& sys);
   std::vector<double> coordination_per_particle(const dem::System& sys) const;
 
   // Settings.
   double every_rad_ = 0, interval_s_ = 0, window_start_ = 0, snapshot_rad_ = 0;
-  double t_begin_ = 0, t_end_ = 0;
+  double t_begin_ = 0, t_end_ = 0, dt_ = 0;
   double steady_tolerance_ = 0.05;  // output.steady_tolerance
 
   // The headline output over the window (summary.json "output", app/observe/steady_output.hpp).

@@ -406,7 +406,7 @@ CheckpointData read_file(const fs::path& file) {
   const std::string format = r.string_attr(root, "format", "/");
   if (format != kFormat) r.fail(fmt::format("/ has format '{}', expected '{}'", format, kFormat));
   const auto version = r.attr<std::int64_t>(root, "format_version", "/");
-  if (version != kCheckpointFormatVersion)
+  if (version < kOldestCheckpointFormatVersion || version > kCheckpointFormatVersion)
     r.fail(fmt::format("format_version {} (this feedzone reads version {})", version,
                        kCheckpointFormatVersion));
 

@@ -18,7 +18,10 @@
 
 namespace fz::coupling {
 
-inline constexpr int kCheckpointFormatVersion = 2;  // 2: ledger masses
+// 2: ledger masses; 3: the observers' scalars by name (format 2's positional arrays are read
+// too: kOldestCheckpointFormatVersion).
+inline constexpr int kCheckpointFormatVersion = 3;
+inline constexpr int kOldestCheckpointFormatVersion = 2;
 
 struct CheckpointMeta {
   std::string feedzone_version;

@@ -16,7 +16,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <toml++/toml.h>
 
 #include "app/scene/extruder_scene.hpp"
 #include "app/output/output_dir.hpp"
@@ -108,88 +107,27 @@ void restore(DemScene& scene, const CheckpointData& data, const fs::path& file, 
   }
 }
 
-// The extruder driver's state (app/scene/extruder_scene.hpp) under "extruder.*" names: what
-// advance() reads to decide the feed batches, the speed and the pre-fill's stop and settling, and
-// the sums its summary reports, so that a resumed extruder run continues exactly.
-void save_extruder(const ExtruderScene& ex, CheckpointMeta& m) {
-  m.reals["extruder.t_start_s"] = ex.t_start;
-  m.reals["extruder.turned_rad"] = ex.turned;
-  m.reals["extruder.rpm_now"] = ex.rpm_now;
-  m.reals["extruder.stop_time_s"] = ex.stop_time;
-  m.reals["extruder.settled_time_s"] = ex.settled_time;
-  m.reals["extruder.torque_sum_Nms"] = ex.torque_sum;
-  m.reals["extruder.power_sum_J"] = ex.power_sum;
-  m.reals["extruder.rotating_time_s"] = ex.rotating_time;
-  m.reals["extruder.torque_now_Nm"] = ex.torque_now;
-  m.integers["extruder.stopped"] = ex.stopped ? 1 : 0;
-  m.integers["extruder.settled"] = ex.settled ? 1 : 0;
-  m.integers["extruder.steps_run"] = static_cast<std::int64_t>(ex.steps_run);
-  m.integers["extruder.escaped"] = static_cast<std::int64_t>(ex.guard.count());
-  m.integers["extruder.escape_checks"] =
-      static_cast<std::int64_t>(ex.guard.checks() + ex.escape_checks_before);
-  m.integers["extruder.discharged_at_start"] = static_cast<std::int64_t>(ex.discharged_at_start);
-  m.integers["extruder.crossings_at_start"] = ex.crossings_at_start;
-  if (ex.back_pressure_wall) ex.back_pressure_wall->save(m);
-  if (ex.feed) {
-    m.rng_state = ex.feed->rng().state();
-    m.rng_in_use = true;
-    m.integers["extruder.feed_inserted"] = static_cast<std::int64_t>(ex.feed->inserted());
-  }
-}
-
-void restore_extruder(ExtruderScene& ex, const CheckpointMeta& m, const fs::path& file) {
-  const auto real = [&](const char* k) { return required(m.reals, k, file); };
-  const auto integer = [&](const char* k) { return required(m.integers, k, file); };
-  if (integer("extruder.escaped") > 0)
-    throw InputError({fmt::format(
-        "{}: {} pellet(s) had escaped through the walls before this checkpoint; the run failed "
-        "and is not resumed (start a new one from it with --from if that is wanted)",
-        file.string(), integer("extruder.escaped"))});
-  ex.t_start = real("extruder.t_start_s");
-  ex.turned = real("extruder.turned_rad");
-  ex.rpm_now = real("extruder.rpm_now");
-  ex.stop_time = real("extruder.stop_time_s");
-  ex.settled_time = real("extruder.settled_time_s");
-  ex.torque_sum = real("extruder.torque_sum_Nms");
-  ex.power_sum = real("extruder.power_sum_J");
-  ex.rotating_time = real("extruder.rotating_time_s");
-  ex.torque_now = real("extruder.torque_now_Nm");
-  ex.stopped = integer("extruder.stopped") != 0;
-  ex.settled = integer("extruder.settled") != 0;
-  ex.steps_run = static_cast<std::uint64_t>(integer("extruder.steps_run"));
-  // Kept since format 2 was written by later versions; absent ones count from zero.
-  const auto optional = [&](const char* k) {
-    const auto it = m.integers.find(k);
-    return it == m.integers.end() ? std::int64_t{0} : it->second;
-  };
-  ex.escape_checks_before = static_cast<std::uint64_t>(optional("extruder.escape_checks"));
-  ex.discharged_at_start = static_cast<std::uint64_t>(optional("extruder.discharged_at_start"));
-  ex.crossings_at_start = optional("extruder.crossings_at_start");
-  if (ex.feed) {
-    if (!m.rng_in_use)
-      throw InputError({fmt::format("{}: the case feeds pellets but the checkpoint has no feed "
-                                    "generator state",
-                                    file.string())});
-    ex.feed->rng().set_state(m.rng_state);
-    ex.feed->set_inserted(static_cast<std::uint64_t>(integer("extruder.feed_inserted")));
-  }
-}
-
 }  // namespace
 
 void check_start_from(const Case& c, const fs::path& file) {
   refuse_other_case(read_or_refuse(file), file, c);
 }
 
-RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps) {
+RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps,
+                  const CheckpointData* resumed) {
   RunSpan span;
   span.end_step = steps;
   if (!opt.resume_file.empty()) {
-    const CheckpointData data = read_or_refuse(opt.resume_file);
+    std::optional<CheckpointData> read;
+    if (!resumed) read = read_or_refuse(opt.resume_file);
+    const CheckpointData& data = resumed ? *resumed : *read;
     restore(scene, data, opt.resume_file, c, true);
     const auto& m = data.meta;
     span.start_step = static_cast<std::uint64_t>(required(m.integers, "start_step", opt.resume_file));
-    span.end_step = static_cast<std::uint64_t>(required(m.integers, "end_step", opt.resume_file));
+    // The span the run had, or a later end its case now sets (run --resume --set run.duration).
+    span.end_step = std::max(
+        static_cast<std::uint64_t>(required(m.integers, "end_step", opt.resume_file)),
+        span.start_step + steps);
     span.ke_max = required(m.reals, "kinetic_energy_max_J", opt.resume_file);
     if (const auto it = m.strings.find("started_from"); it != m.strings.end())
       span.started_from = it->second;
@@ -205,7 +143,7 @@ RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::ui
     if (const auto it = m.integers.find("neighbour_rebuilds"); it != m.integers.end())
       span.rebuilds_offset =
           it->second - static_cast<std::int64_t>(scene.system.stats().rebuilds);
-    if (scene.extruder) restore_extruder(*scene.extruder, m, opt.resume_file);
+    if (scene.extruder) scene.extruder->restore(m, opt.resume_file);
   } else if (!opt.from.empty()) {
     const CheckpointData data = read_or_refuse(opt.from);
     restore(scene, data, opt.from, c, false);
@@ -234,7 +172,7 @@ Checkpointer::Checkpointer(const Case& c, const RunOptions& opt, const DemScene&
   meta_.case_hash = c.hash();
   meta_.case_text = c.resolved_toml();
   meta_.law = scene.law;
-  meta_.rng_in_use = false;  // the extruder's feed sets it (save_extruder)
+  meta_.rng_in_use = false;  // the extruder's feed sets it (ExtruderScene::save)
   meta_.integers["start_step"] = static_cast<std::int64_t>(span.start_step);
   meta_.integers["end_step"] = static_cast<std::int64_t>(span.end_step);
   meta_.integers["threads"] = omp_get_max_threads();
@@ -283,7 +221,7 @@ void Checkpointer::write(const dem::System& sys, double ke_max) {
       stepped ? static_cast<std::int64_t>(sys.stats().contacts) : span_.contacts_saved;
   meta_.integers["wall_contacts_final"] =
       stepped ? static_cast<std::int64_t>(sys.stats().wall_contacts) : span_.wall_contacts_saved;
-  if (scene_.extruder) save_extruder(*scene_.extruder, meta_);
+  if (scene_.extruder) scene_.extruder->save(meta_);
   if (scene_.measurements) scene_.measurements->save(meta_);
   write_checkpoint(file_, sys.save_state(), meta_);
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -312,6 +250,47 @@ std::string Checkpointer::explain(const std::string& why, const dem::System& sys
       stopped, file_.string(), last_time_, last_step_, dir_.string());
 }
 
+namespace {
+
+// The stored case of a checkpoint, validated again, with the resume's overrides: only
+// run.duration, and only to a later end (the run is extended).
+Case stored_case(const CheckpointData& data, const fs::path& file,
+                 const std::vector<std::string>& sets) {
+  const std::string name = file.string() + " (its case)";
+  for (const auto& s : sets)
+    if (s.rfind("run.duration=", 0) != 0)
+      throw InputError({fmt::format(
+          "run --resume: --set {}: only run.duration may change when a run is resumed (a later "
+          "end extends it); the rest of the case is the run's own",
+          s)});
+  std::optional<Case> c;
+  try {
+    c.emplace(Case::from_text(data.meta.case_text, name));
+  } catch (const InputError& e) {
+    std::vector<std::string> errors{fmt::format(
+        "{}: the case stored in the checkpoint no longer validates (written by feedzone {}):",
+        file.string(), data.meta.feedzone_version)};
+    errors.insert(errors.end(), e.errors().begin(), e.errors().end());
+    throw InputError(errors);
+  }
+  if (c->hash() != data.meta.case_hash)
+    throw InputError({fmt::format(
+        "{}: the stored case resolves to hash {} here but {} when the run started (feedzone {} "
+        "then, {} now); the run cannot be continued exactly",
+        file.string(), c->hash(), data.meta.case_hash, data.meta.feedzone_version, fz::version)});
+  if (sets.empty()) return *c;
+  const Case extended = Case::from_text(data.meta.case_text, name, sets);
+  const double was = read_run(*c).duration, now = read_run(extended).duration;
+  if (now < was)
+    throw InputError({fmt::format(
+        "{}: run.duration = {} s would end the run before its own end (run.duration = {} s): a "
+        "resumed run can only be extended; allowed: run.duration >= {}",
+        extended.where("run.duration"), now, was, was)});
+  return extended;
+}
+
+}  // namespace
+
 int resume_run(const fs::path& given, RunOptions opt) {
   fs::path dir = given;
   if (!dir.has_filename()) dir = dir.parent_path();
@@ -336,37 +315,43 @@ int resume_run(const fs::path& given, RunOptions opt) {
   RunLock::refuse_if_held(dir);  // a live run is not resumed under its feet
   const CheckpointData data = read_or_refuse(file);
   const auto end_step = static_cast<std::uint64_t>(required(data.meta.integers, "end_step", file));
+  // The case exactly as the run had it (its resolved text, validated again), or extended.
+  const Case c = stored_case(data, file, opt.resume_sets);
+  const auto new_end = static_cast<std::uint64_t>(
+      required(data.meta.integers, "start_step", file) +
+      static_cast<std::int64_t>(std::ceil(read_run(c).duration / required(data.meta.reals, "dt_s", file) - 1e-9)));
+  const bool extends = new_end > end_step;
   // The staging folder's final checkpoint of a run whose last writes (summary, results) failed:
-  // resuming writes them again from it. A committed run's is finished.
+  // resuming writes them again from it. A committed run's is finished, unless extended.
   const bool in_staging = file.parent_path() == staging_path(dir);
-  if (data.state.steps >= end_step && !in_staging)
+  const bool finished = data.state.steps >= end_step;
+  if (finished && !in_staging && !extends)
     throw InputError({fmt::format(
         "{}: this run finished (t = {:.6g} s, step {}); nothing to resume. To run on from it: "
-        "`feedzone run CASE --from {}`",
-        file.string(), data.state.time, data.state.steps, file.string())});
+        "`feedzone run CASE --from {}`, or to a later end: `feedzone run --resume {} --set "
+        "run.duration=T`",
+        file.string(), data.state.time, data.state.steps, file.string(), given.string())});
   if (const auto it = data.meta.integers.find("force"); it != data.meta.integers.end() && it->second)
     opt.force = true;  // the run was started with --force: it still replaces the old folder
   // A checkpoint being written when the run was killed: not part of the results.
   for (const auto& de : fs::directory_iterator(file.parent_path(), ec))
     if (de.path().filename().string().starts_with(file.filename().string() + ".tmp-"))
       fs::remove(de.path(), ec);
-
-  // The case exactly as the run had it: its resolved text, validated again.
-  std::optional<Case> c;
-  try {
-    c.emplace(Case::from_text(data.meta.case_text, file.string() + " (its case)"));
-  } catch (const InputError& e) {
-    std::vector<std::string> errors{fmt::format(
-        "{}: the case stored in the checkpoint no longer validates (written by feedzone {}):",
-        file.string(), data.meta.feedzone_version)};
-    errors.insert(errors.end(), e.errors().begin(), e.errors().end());
-    throw InputError(errors);
+  if (extends && finished) {
+    // A finished run goes on: its snapshots come along into the staging folder (a committed
+    // run's from its folder), less the one its end wrote, which a run straight to the new end
+    // does not have.
+    opt.drop_final_snapshot = true;
+    if (!in_staging && fs::exists(dir / "snapshots", ec)) {
+      fs::create_directories(staging_path(dir), ec);
+      fs::copy(dir / "snapshots", staging_path(dir) / "snapshots",
+               fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+      if (ec)
+        throw std::runtime_error(fmt::format("cannot copy {} into {}: {}",
+                                             (dir / "snapshots").string(),
+                                             staging_path(dir).string(), ec.message()));
+    }
   }
-  if (c->hash() != data.meta.case_hash)
-    throw InputError({fmt::format(
-        "{}: the stored case resolves to hash {} here but {} when the run started (feedzone {} "
-        "then, {} now); the run cannot be continued exactly",
-        file.string(), c->hash(), data.meta.case_hash, data.meta.feedzone_version, fz::version)});
   const auto threads = data.meta.integers.find("threads");
   if (opt.threads == 0 && threads != data.meta.integers.end())
     opt.threads = static_cast<int>(threads->second);
@@ -378,9 +363,16 @@ int resume_run(const fs::path& given, RunOptions opt) {
   opt.resume_file = file;
   opt.from.clear();
   opt.case_path = data.meta.case_path;
-  fmt::print("feedzone: resuming {} from {} (t = {:.6g} s, step {} of {})\n", dir.string(),
-             file.string(), data.state.time, data.state.steps, end_step);
-  return run_case(*c, opt);
+  if (extends)
+    fmt::print("feedzone: extending {} from {} (t = {:.6g} s, step {}) to step {} (run.duration = "
+               "{:.6g} s)\n",
+               dir.string(), file.string(), data.state.time, data.state.steps, new_end,
+               read_run(c).duration);
+  else
+    fmt::print("feedzone: resuming {} from {} (t = {:.6g} s, step {} of {})\n", dir.string(),
+               file.string(), data.state.time, data.state.steps, end_step);
+  // The run's steps with the checkpoint already read and its case in memory.
+  return run_resumed(c, opt, data);
 }
 
 }  // namespace fz::coupling

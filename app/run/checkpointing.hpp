@@ -42,7 +42,10 @@ void check_start_from(const Case& c, const std::filesystem::path& file);
 // [saved step, saved step + steps); with opt.resume_file it restores that checkpoint and covers
 // what is left of the span the checkpoint records. A file that cannot be read, or whose law or
 // wall count differs from the scene's, is an InputError (exit 2) naming the file.
-RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps);
+// `resumed`: opt.resume_file already read (else it is read here). A resumed run whose case ends
+// later than the checkpoint's span (an extended run) covers the longer span.
+RunSpan start_run(const Case& c, const RunOptions& opt, DemScene& scene, std::uint64_t steps,
+                  const CheckpointData* resumed = nullptr);
 
 class Checkpointer {
  public:
@@ -87,7 +90,10 @@ class Checkpointer {
 // `feedzone run --resume DIR`: finds the checkpoint of a stopped run (DIR.partial/checkpoint.h5,
 // else DIR/checkpoint.h5), rebuilds its case from the resolved case text stored in it (checked
 // against the stored hash), and continues it into DIR until its original end, with the thread
-// count it was started with unless opt.threads says otherwise. Returns the exit code.
+// count it was started with unless opt.threads says otherwise. With opt.resume_sets =
+// {"run.duration=T"} (T not below the run's own) a stopped or finished run goes on to the later
+// end T: its final state is the one a run straight to T reaches, bit for bit. Returns the exit
+// code; InputError (exit 2) for any other key or a shorter T.
 int resume_run(const std::filesystem::path& dir, RunOptions opt);
 
 }  // namespace fz::coupling

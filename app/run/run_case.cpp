@@ -126,297 +126,390 @@ bool check_run_set_up(const Case& c, std::string* plan) {
   return true;
 }
 
-int run_case(const Case& c, const RunOptions& opt) {
+namespace {
+
+// What a run holds from its set-up to its last write: the scene with its observers, the
+// coupling's set-up, the span of steps, the output folder and the checkpoints. Built in place by
+// set_up() and never moved (the checkpointer keeps references into it).
+struct Running {
+  Running(const Case& c_, const RunOptions& opt_) : c(c_), opt(opt_) {}
+  const Case& c;
+  const RunOptions& opt;
+  int threads = 0;
+  std::optional<DemScene> scene;
+  std::optional<CouplingSetup> coupling;
+  RunConfig run_cfg;
+  OutputConfig output;
+  RunSpan span;
+  double dt = 0, t_begin = 0, t_end = 0;
+  std::uint64_t steps_per_line = 1;
+  std::optional<OutputDir> out;
+  std::optional<Checkpointer> checkpoints;
+  double ke_max = 0;
+  std::uint64_t particle_steps_before = 0;
+  std::chrono::steady_clock::time_point t0;
+};
+
+// What the feed section of a coupled run gives (docs/coupling.md §5).
+struct FeedSectionReport {
+  std::vector<DemRecord> dem_runs;
+  std::vector<IterationRecord> history;
+  std::optional<HandoffResult> plug;
+  std::string error;
+  int rc = 0;
+  bool converged = false;
+};
+
+// 1. Everything before the first step: the case's own checks, the scene, the coupling's set-up
+// (the reference packing measured now if need be), the restored state of --from or --resume
+// (`resumed`: the checkpoint already read), the observers over the run's whole span, the output
+// folder and the checkpointer. An InputError here leaves nothing written.
+void set_up(Running& r, const CheckpointData* resumed) {
+  const Case& c = r.c;
+  const RunOptions& opt = r.opt;
   // Everything the case alone can refuse, before anything is built (a resumed run's checkpoint
   // is checked when it is restored).
   check_config(c, opt.resume_file.empty() ? opt.from : std::filesystem::path{});
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  const int threads = omp_get_max_threads();
+  r.threads = omp_get_max_threads();
   install_stop_handlers();
 
-  DemScene scene = build_dem_scene(c);  // InputError here: nothing written yet
+  r.scene.emplace(build_dem_scene(c));  // InputError here: nothing written yet
+  DemScene& scene = *r.scene;
   dem::System& sys = scene.system;
-  const bool coupled = read_config(c).coupling.has_value();
-  std::optional<CouplingSetup> coupling;
-  if (coupled) coupling = coupling_setup(c);  // InputError here too
-  // The channel criteria's reference packing: given, cached, or measured now (seconds).
-  if (coupled) coupling->reference = resolve_reference_packing(c, coupling->criteria);
-  const RunConfig run_cfg = read_run(c);
-  const double duration = run_cfg.duration;
+  if (read_config(c).coupling) {
+    r.coupling = coupling_setup(c);  // InputError here too
+    // The channel criteria's reference packing: given, cached, or measured now (seconds).
+    r.coupling->reference = resolve_reference_packing(c, r.coupling->criteria);
+  }
+  r.run_cfg = read_run(c);
+  r.output = read_output(c);
+  const double duration = r.run_cfg.duration;
+  r.dt = scene.time_step.dt;
   // --from / --resume: the saved state replaces the scene's (InputError here when it does not fit).
-  const RunSpan span = start_run(
-      c, opt, scene, static_cast<std::uint64_t>(std::ceil(duration / scene.time_step.dt - 1e-9)));
-  const std::uint64_t steps = span.end_step;
-  double interval = run_cfg.progress_interval;
+  r.span = start_run(c, opt, scene,
+                     static_cast<std::uint64_t>(std::ceil(duration / r.dt - 1e-9)), resumed);
+  double interval = r.run_cfg.progress_interval;
   if (interval == 0) interval = duration / 20;
-  const auto steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / scene.time_step.dt));
+  r.steps_per_line = std::max<std::uint64_t>(1, std::llround(interval / r.dt));
 
   // The observers, over the whole span of the run (a resumed run takes back what they had).
-  const double dt = scene.time_step.dt;
-  const double t_begin = sys.time() - static_cast<double>(sys.steps() - span.start_step) * dt;
-  const double t_end = t_begin + static_cast<double>(span.end_step - span.start_step) * dt;
+  r.t_begin = sys.time() - static_cast<double>(sys.steps() - r.span.start_step) * r.dt;
+  r.t_end = r.t_begin + static_cast<double>(r.span.end_step - r.span.start_step) * r.dt;
   // The back pressure ramps from the run's start (also after --from and --resume).
-  if (scene.extruder) scene.extruder->restart_back_pressure(t_begin);
-  scene.measurements = std::make_shared<Measurements>(c, sys, scene.extruder.get(), t_begin, t_end);
-  if (span.resumed) scene.measurements->restore(span.resumed_meta, opt.resume_file);
+  if (scene.extruder) scene.extruder->restart_back_pressure(r.t_begin);
+  scene.measurements =
+      std::make_shared<Measurements>(c, sys, scene.extruder.get(), r.t_begin, r.t_end);
+  if (r.span.resumed) scene.measurements->restore(r.span.resumed_meta, opt.resume_file);
 
-  OutputDir out = opt.resume_file.empty() ? OutputDir(opt.out_dir, opt.force)
-                                           : OutputDir(opt.out_dir, opt.force, OutputDir::Resume{});
-  const OutputConfig output = read_output(c);
-  if (!output.summary_only)
-    scene.measurements->set_folder(out.staging(), span.resumed ? sys.steps() : 0);
-  Checkpointer checkpoints(c, opt, scene, span, out.path("checkpoint.h5"), out.dir());
+  if (opt.resume_file.empty())
+    r.out.emplace(opt.out_dir, opt.force);
+  else
+    r.out.emplace(opt.out_dir, opt.force, OutputDir::Resume{});
+  if (!r.output.summary_only)
+    scene.measurements->set_folder(
+        r.out->staging(),
+        r.span.resumed ? sys.steps() - (opt.drop_final_snapshot ? 1 : 0) : 0);
+  r.checkpoints.emplace(c, opt, scene, r.span, r.out->path("checkpoint.h5"), r.out->dir());
   if (opt.after_set_up) opt.after_set_up();
+}
+
+// 2. Steps the system to `end` with progress lines every steps_per_line from `from`; periodic
+// checkpoints only in the case's own run (a two-way iteration's further DEM runs write none: a
+// stop there resumes from the last one of the first run and repeats the iterations).
+void step_to(Running& r, std::uint64_t from, std::uint64_t end, bool periodic) {
+  DemScene& scene = *r.scene;
+  dem::System& sys = scene.system;
+  Checkpointer& checkpoints = *r.checkpoints;
+  RunSpan part = r.span;
+  part.start_step = from;
+  part.end_step = end;
+  Progress progress(part, sys);
+  while (sys.steps() < end) {
+    // Progress lines every steps_per_line from the run's start, and stops at checkpoints: the
+    // same steps whether the run was resumed or not, so that ke_max is too.
+    const std::uint64_t line =
+        from + ((sys.steps() - from) / r.steps_per_line + 1) * r.steps_per_line;
+    const std::uint64_t next =
+        periodic ? checkpoints.next_step(sys.steps()) : std::numeric_limits<std::uint64_t>::max();
+    // At most kStopCheck steps at a time, so that a SIGINT/SIGTERM is seen soon.
+    constexpr std::uint64_t kStopCheck = 256;
+    const std::uint64_t stop = std::min({line, next, end, sys.steps() + kStopCheck});
+    advance(scene, stop - sys.steps());  // extruder: speed, feed, guard
+    check_finite(sys);
+    if (const int sig = stop_requested()) {
+      // A periodic run writes its state here; a two-way iteration's further runs resume from
+      // the first run's last checkpoint (see above).
+      if (periodic) checkpoints.now(sys, r.ke_max);
+      throw Interrupted(sig, fmt::format("stopped by {}", signal_name(sig)));
+    }
+    if (finished(scene)) break;  // a settled pre-fill ends the run
+    if (stop != line && stop != end && stop != next) continue;
+    if (stop != line && stop != end) {
+      checkpoints.at(sys, r.ke_max, false);
+      continue;
+    }
+    const double ke = sys.particles().kinetic_energy();
+    r.ke_max = std::max(r.ke_max, ke);
+    progress.line(sys, ke, scene);
+    if (periodic) checkpoints.at(sys, r.ke_max, false);
+  }
+}
+
+// 3. The whole feed section of a coupled run: the detector on the DEM run's transition windows,
+// the hand-off, and for two-way the further DEM runs of the same System at the plug's back
+// pressure. A failure found only now (no complete window, the iteration limit, the plug model) is
+// the run's failure (exit 1, results in DIR.partial), not an input refused before it (exit 2).
+FeedSectionReport feed_section(Running& r, double wall_dem) {
+  const Case& c = r.c;
+  const CouplingSetup& coupling = *r.coupling;
+  DemScene& scene = *r.scene;
+  dem::System& sys = scene.system;
+  Measurements& m = *scene.measurements;
+  ExtruderScene& ex = *scene.extruder;
+  FeedSectionReport f;
+  RunDem run_dem = [&](double P) {
+    const auto w0 = std::chrono::steady_clock::now();
+    const double ts = sys.time(), turns0 = ex.turned;
+    if (!f.dem_runs.empty()) {
+      // A further DEM run of the same System at the new back pressure: the zone ramps to P over
+      // back_pressure.ramp_time, and the observers start fresh windows now.
+      if (!ex.has_back_pressure()) throw std::logic_error("two-way coupling without a back pressure");
+      ex.set_back_pressure(P, sys.time());
+      m.restart_averaging(sys.time());
+      const double rpm = std::abs(ex.speed.at(sys.time() - ex.t_start));
+      if (!(rpm > 0))
+        throw InputError({fmt::format(
+            "{}: the two-way coupling's further DEM runs are {} screw revolutions each and "
+            "need a turning screw (kinematics at t = {:.6g} s: 0 rpm)",
+            c.where("coupling.mode"), coupling.revolutions, sys.time())});
+      // windows x window_revolutions turns and half an observation interval more, so that
+      // rounding of the accumulated angle cannot cost the last observation.
+      const double rad = 2 * std::numbers::pi * coupling.revolutions +
+                         0.5 * r.output.observe_every_deg * std::numbers::pi / 180;
+      const auto n =
+          static_cast<std::uint64_t>(std::ceil(rad / (std::abs(screw_omega(rpm)) * r.dt)));
+      fmt::print("  coupling iteration {}: back pressure {:.6g} Pa, {:.4g} more revolutions "
+                 "({} steps)\n",
+                 f.dem_runs.size(), P, coupling.revolutions, n);
+      std::fflush(stdout);
+      step_to(r, sys.steps(), sys.steps() + n, false);
+    }
+    DemRecord d = dem_outcome(coupling, m, c);
+    d.back_pressure = P;
+    d.revolutions = (ex.turned - turns0) / (2 * std::numbers::pi);
+    d.simulated_s = sys.time() - ts;
+    d.wall_s = f.dem_runs.empty()
+                   ? wall_dem
+                   : std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    if (f.dem_runs.empty()) {
+      d.revolutions = ex.turned / (2 * std::numbers::pi);
+      d.simulated_s = sys.time() - r.t_begin;
+    }
+    fmt::print("  DEM run {} at {:.6g} Pa: {}; G = {:.5g} kg/h over {} window(s)\n",
+               f.dem_runs.size(), P, d.outcome.transition.describe(), d.outcome.mass_flow * 3600,
+               d.windows);
+    f.dem_runs.push_back(d);
+    return d.outcome;
+  };
+  PlugSide side = plug_side_from_case(c, coupling.dem_end);
+  auto hand_off = side.hand_off;
+  side.hand_off = [&f, hand_off](const InterfaceState& i) {
+    f.plug = hand_off(i);  // kept for the report also when the iteration fails later
+    return *f.plug;
+  };
+  try {
+    const FeedSectionResult res = run_feed_section(run_dem, side, coupling.settings);
+    f.history = res.history;
+    f.converged = res.converged;
+    if (!res.plug) f.plug.reset();
+  } catch (const IterationLimitError& e) {
+    f.history = e.history();
+    f.error = e.what();
+    f.rc = 1;
+  } catch (const InputError& e) {
+    // Found only after the DEM run (e.g. too short for a transition window).
+    f.error = e.what();
+    f.rc = 1;
+  } catch (const fz::plug::InputError& e) {
+    f.error = std::string("plug model: ") + e.what();
+    f.rc = 1;
+  } catch (const std::runtime_error& e) {  // e.g. two-way without a plug to hand over to
+    f.error = e.what();
+    f.rc = 1;
+  }
+  if (f.history.size() < f.dem_runs.size()) {
+    // The failing run's own record (the driver did not get to append it).
+    const DemRecord& d = f.dem_runs.back();
+    IterationRecord rec;
+    rec.iteration = static_cast<int>(f.history.size());
+    rec.back_pressure = d.back_pressure;
+    rec.mass_flow = d.outcome.mass_flow;
+    rec.interface_stress = d.outcome.interface_stress;
+    rec.interface_position = d.interface_x;
+    rec.transition_found = d.outcome.transition.found;
+    rec.plug_pressure = rec.pressure_residual = rec.mass_flow_residual = kNaN;
+    f.history.push_back(rec);
+    f.plug.reset();
+  }
+  if (!f.error.empty()) fmt::print(stderr, "feedzone: coupling: {}\n", f.error);
+  return f;
+}
+
+// 4. The summary: the run's figures, the final checkpoint, the scene's and the observers' own
+// keys (the observers' results files into the staging folder), the coupling's report.
+Summary summarise(Running& r, const FeedSectionReport& f) {
+  const Case& c = r.c;
+  DemScene& scene = *r.scene;
+  dem::System& sys = scene.system;
+  const RunSpan& span = r.span;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - r.t0).count();
+  const auto& led = sys.ledger();
+  if (led.inserted != sys.particles().size() + led.discharged)
+    throw std::logic_error("particle ledger does not balance");
+
+  Summary s;
+  s.set("feedzone_version", fz::version);
+  Summary cs;
+  cs.set("path", r.opt.case_path.empty() ? c.file().string() : r.opt.case_path);
+  cs.set("hash", c.hash());
+  s.set("case", cs);
+  s.set("threads", r.threads);
+  s.set("steps", sys.steps());
+  s.set("simulated_seconds", sys.time());
+  s.set("wall_seconds", wall);
+  s.set("particle_steps_per_second",
+        wall > 0 ? static_cast<double>(sys.stats().particle_steps - r.particle_steps_before) / wall
+                 : 0.0);
+  s.set("ledger", ledger(sys));
+  s.set("law", scene.law);
+  s.set("dt_s", scene.time_step.dt);
+  s.set("dt_stable_limit_s", scene.time_step.stable_limit);
+  s.set("neighbour_rebuilds", sys.stats().rebuilds + span.rebuilds_offset);
+  // A resume that took no step (a finished run's outputs written again): the checkpoint's.
+  const bool no_step = span.resumed && sys.steps() == span.restored_steps;
+  if (no_step && span.contacts_saved >= 0) {
+    s.set("contacts_final", static_cast<std::uint64_t>(span.contacts_saved));
+    s.set("wall_contacts_final", static_cast<std::uint64_t>(span.wall_contacts_saved));
+  } else {
+    s.set("contacts_final", sys.stats().contacts);
+    s.set("wall_contacts_final", sys.stats().wall_contacts);
+  }
+  s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
+  s.set("kinetic_energy_max_J", r.ke_max);
+  r.checkpoints->at(sys, r.ke_max, true);  // every finished run ends with DIR/checkpoint.h5
+  s.set("state_hash", state_hash(sys.particles()));
+  s.set("checkpoint", "checkpoint.h5");
+  if (!span.started_from.empty()) s.set("started_from", span.started_from);
+  s.set("checkpoint_write_seconds", r.checkpoints->seconds_writing());
+  if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, r.out->staging());
+  if (!scene.extruder) report_poured_bed(sys, s);  // a pour: bulk density, surface slope
+  const bool files = !r.output.summary_only;
+  if (!f.dem_runs.empty() && files)
+    for (auto& tb : coupling_tables(f.dem_runs.back().outcome.transition, f.plug, f.history))
+      scene.measurements->add_table(std::move(tb));
+  if (files) scene.measurements->finish(sys, scene.extruder.get(), s, r.out->staging());
+  if (files && scene.extruder)  // intake-, screw- or feed-limited (docs/summary.md)
+    report_feed_limit(c, sys, *scene.extruder, scene.measurements->along(), s);
+  if (r.coupling)
+    report_coupling(c, *r.coupling, f.dem_runs, f.history, f.plug, f.converged, f.error, s);
+  if (!f.dem_runs.empty()) {
+    const auto& t = f.dem_runs.back().outcome.transition;
+    fmt::print("feedzone: feed section: {}; G = {:.5g} kg/h; ", t.describe(),
+               f.dem_runs.back().outcome.mass_flow * 3600);
+    if (f.plug)
+      fmt::print("plug from x = {:.4g} m at {:.4g} Pa to x = {:.4g} m: {:.4g} Pa; {} DEM run(s)\n",
+                 f.plug->section_start, f.plug->interface.stress, f.plug->section_end,
+                 f.plug->pressure_out(), f.history.size());
+    else
+      fmt::print("no plug section; {} DEM run(s)\n", f.history.size());
+  }
+  return s;
+}
+
+// 5. The case files and summary.json into the staging folder, which becomes the output folder
+// when the run succeeded (a failed one keeps what was there and leaves its own results in the
+// staging folder), then the figures.
+int write_outputs(Running& r, const Summary& s, int coupling_rc) {
+  OutputDir& out = *r.out;
+  if (r.opt.before_final_write) r.opt.before_final_write();
+  write_case_files(r.c, out.staging());
+  s.write(out.path("summary.json"));
+  const int rc = r.scene->extruder ? r.scene->extruder->exit_code() : 0;  // says why on stderr
+  if (rc != 0 || coupling_rc != 0) {
+    fmt::print("{}", result_block(s.json(), out.staging()));
+    fmt::print(stderr, "feedzone: {}\n", out.keep_partial());
+    return coupling_rc != 0 ? coupling_rc : rc;
+  }
+  out.commit();
+  fmt::print("feedzone: results in {}\n", out.dir().string());
+  // The figures, from the committed results (a missing matplotlib is a warning, not a failure).
+  if (!r.output.summary_only && r.output.plots) {
+    try {
+      const auto figures = make_plots(out.dir());
+      fmt::print("feedzone: {} figure(s) in {}\n", figures.size(), (out.dir() / "figures").string());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
+    }
+  }
+  fmt::print("{}", result_block(s.json(), out.dir()));
+  return 0;
+}
+
+// A run's steps after its set-up: the DEM to the end of its span, the feed section, the summary
+// and the outputs; a stop or a failure says where the last good checkpoint is.
+int run_set_up(Running& r) {
+  DemScene& scene = *r.scene;
+  dem::System& sys = scene.system;
   try {
     fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
                "steps, {} thread(s)\n",
                fz::version, sys.particles().size(), scene.law, scene.time_step.dt,
                scene.time_step.automatic ? "automatic" : "from the case",
-               scene.time_step.stable_limit, steps, threads);
-    const auto t0 = std::chrono::steady_clock::now();
-    if (!span.restored.empty())
-      fmt::print("  from {}: t = {:.6g} s, step {}\n", span.restored.string(), sys.time(),
+               scene.time_step.stable_limit, r.span.end_step, r.threads);
+    r.t0 = std::chrono::steady_clock::now();
+    if (!r.span.restored.empty())
+      fmt::print("  from {}: t = {:.6g} s, step {}\n", r.span.restored.string(), sys.time(),
                  sys.steps());
     // The header before the progress lines (stderr, unbuffered) also when stdout is a pipe.
     std::fflush(stdout);
-    double ke_max = span.ke_max;
-    const std::uint64_t particle_steps_before = sys.stats().particle_steps;
-    // Steps the system to `end` with progress lines every steps_per_line from `from`; periodic
-    // checkpoints only in the case's own run (a two-way iteration's further DEM runs write none:
-    // a stop there resumes from the last one of the first run and repeats the iterations).
-    auto run_to = [&](std::uint64_t from, std::uint64_t end, bool periodic) {
-      RunSpan part = span;
-      part.start_step = from;
-      part.end_step = end;
-      Progress progress(part, sys);
-      while (sys.steps() < end) {
-        // Progress lines every steps_per_line from the run's start, and stops at checkpoints:
-        // the same steps whether the run was resumed or not, so that ke_max is too.
-        const std::uint64_t line = from + ((sys.steps() - from) / steps_per_line + 1) * steps_per_line;
-        const std::uint64_t next =
-            periodic ? checkpoints.next_step(sys.steps()) : std::numeric_limits<std::uint64_t>::max();
-        // At most kStopCheck steps at a time, so that a SIGINT/SIGTERM is seen soon.
-        constexpr std::uint64_t kStopCheck = 256;
-        const std::uint64_t stop = std::min({line, next, end, sys.steps() + kStopCheck});
-        advance(scene, stop - sys.steps());  // extruder: speed, feed, guard
-        check_finite(sys);
-        if (const int sig = stop_requested()) {
-          // A periodic run writes its state here; a two-way iteration's further runs resume
-          // from the first run's last checkpoint (see above).
-          if (periodic) checkpoints.now(sys, ke_max);
-          throw Interrupted(sig, fmt::format("stopped by {}", signal_name(sig)));
-        }
-        if (finished(scene)) break;  // a settled pre-fill ends the run
-        if (stop != line && stop != end && stop != next) continue;
-        if (stop != line && stop != end) {
-          checkpoints.at(sys, ke_max, false);
-          continue;
-        }
-        const double ke = sys.particles().kinetic_energy();
-        ke_max = std::max(ke_max, ke);
-        progress.line(sys, ke, scene);
-        if (periodic) checkpoints.at(sys, ke_max, false);
-      }
-    };
-    run_to(span.start_step, steps, true);
+    r.ke_max = r.span.ke_max;
+    r.particle_steps_before = sys.stats().particle_steps;
+    step_to(r, r.span.start_step, r.span.end_step, true);
     const double wall_dem =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    // The whole feed section: the detector, the hand-off, and for two-way the iteration.
-    std::vector<DemRecord> dem_runs;
-    std::vector<IterationRecord> history;
-    std::optional<HandoffResult> plug;
-    std::string coupling_error;
-    int coupling_rc = 0;
-    bool converged = false;
-    if (coupling && !finished(scene)) {
-      Measurements& m = *scene.measurements;
-      ExtruderScene& ex = *scene.extruder;
-      RunDem run_dem = [&](double P) {
-        const auto w0 = std::chrono::steady_clock::now();
-        const double ts = sys.time(), turns0 = ex.turned;
-        if (!dem_runs.empty()) {
-          // A further DEM run of the same System at the new back pressure: the zone ramps to P
-          // over back_pressure.ramp_time, and the observers start fresh windows now.
-          if (!ex.has_back_pressure())
-            throw std::logic_error("two-way coupling without a back pressure");
-          ex.set_back_pressure(P, sys.time());
-          m.restart_averaging(sys.time());
-          const double rpm = std::abs(ex.speed.at(sys.time() - ex.t_start));
-          if (!(rpm > 0))
-            throw InputError({fmt::format(
-                "{}: the two-way coupling's further DEM runs are {} screw revolutions each and "
-                "need a turning screw (kinematics at t = {:.6g} s: 0 rpm)",
-                c.where("coupling.mode"), coupling->revolutions, sys.time())});
-          // windows x window_revolutions turns and half an observation interval more, so that
-          // rounding of the accumulated angle cannot cost the last observation.
-          const double rad = 2 * std::numbers::pi * coupling->revolutions +
-                             0.5 * output.observe_every_deg * std::numbers::pi / 180;
-          const auto n = static_cast<std::uint64_t>(
-              std::ceil(rad / (std::abs(screw_omega(rpm)) * dt)));
-          fmt::print("  coupling iteration {}: back pressure {:.6g} Pa, {:.4g} more revolutions "
-                     "({} steps)\n",
-                     dem_runs.size(), P, coupling->revolutions, n);
-          std::fflush(stdout);
-          run_to(sys.steps(), sys.steps() + n, false);
-        }
-        DemRecord r = dem_outcome(*coupling, m, c);
-        r.back_pressure = P;
-        r.revolutions = (ex.turned - turns0) / (2 * std::numbers::pi);
-        r.simulated_s = sys.time() - ts;
-        r.wall_s = dem_runs.empty()
-                       ? wall_dem
-                       : std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-        if (dem_runs.empty()) {
-          r.revolutions = ex.turned / (2 * std::numbers::pi);
-          r.simulated_s = sys.time() - t_begin;
-        }
-        fmt::print("  DEM run {} at {:.6g} Pa: {}; G = {:.5g} kg/h over {} window(s)\n",
-                   dem_runs.size(), P, r.outcome.transition.describe(), r.outcome.mass_flow * 3600,
-                   r.windows);
-        dem_runs.push_back(r);
-        return r.outcome;
-      };
-      PlugSide side = plug_side_from_case(c, coupling->dem_end);
-      auto hand_off = side.hand_off;
-      side.hand_off = [&plug, hand_off](const InterfaceState& i) {
-        plug = hand_off(i);  // kept for the report also when the iteration fails later
-        return *plug;
-      };
-      try {
-        const FeedSectionResult r = run_feed_section(run_dem, side, coupling->settings);
-        history = r.history;
-        converged = r.converged;
-        if (!r.plug) plug.reset();
-      } catch (const IterationLimitError& e) {
-        history = e.history();
-        coupling_error = e.what();
-        coupling_rc = 1;
-      } catch (const InputError& e) {
-        // Found only after the DEM run (e.g. too short for a transition window): the run
-        // failed (exit 1, results in DIR.partial), not an input refused before it (exit 2).
-        coupling_error = e.what();
-        coupling_rc = 1;
-      } catch (const fz::plug::InputError& e) {
-        coupling_error = std::string("plug model: ") + e.what();
-        coupling_rc = 1;
-      } catch (const std::runtime_error& e) {  // e.g. two-way without a plug to hand over to
-        coupling_error = e.what();
-        coupling_rc = 1;
-      }
-      if (history.size() < dem_runs.size()) {
-        // The failing run's own record (the driver did not get to append it).
-        const DemRecord& d = dem_runs.back();
-        IterationRecord rec;
-        rec.iteration = static_cast<int>(history.size());
-        rec.back_pressure = d.back_pressure;
-        rec.mass_flow = d.outcome.mass_flow;
-        rec.interface_stress = d.outcome.interface_stress;
-        rec.interface_position = d.interface_x;
-        rec.transition_found = d.outcome.transition.found;
-        rec.plug_pressure = rec.pressure_residual = rec.mass_flow_residual = kNaN;
-        history.push_back(rec);
-        plug.reset();
-      }
-      if (!coupling_error.empty()) fmt::print(stderr, "feedzone: coupling: {}\n", coupling_error);
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto& led = sys.ledger();
-    if (led.inserted != sys.particles().size() + led.discharged)
-      throw std::logic_error("particle ledger does not balance");
-
-    Summary s;
-    s.set("feedzone_version", fz::version);
-    Summary cs;
-    cs.set("path", opt.case_path.empty() ? c.file().string() : opt.case_path);
-    cs.set("hash", c.hash());
-    s.set("case", cs);
-    s.set("threads", threads);
-    s.set("steps", sys.steps());
-    s.set("simulated_seconds", sys.time());
-    s.set("wall_seconds", wall);
-    s.set("particle_steps_per_second",
-          wall > 0 ? static_cast<double>(sys.stats().particle_steps - particle_steps_before) / wall
-                   : 0.0);
-    s.set("ledger", ledger(sys));
-    s.set("law", scene.law);
-    s.set("dt_s", scene.time_step.dt);
-    s.set("dt_stable_limit_s", scene.time_step.stable_limit);
-    s.set("neighbour_rebuilds", sys.stats().rebuilds + span.rebuilds_offset);
-    // A resume that took no step (a finished run's outputs written again): the checkpoint's.
-    const bool no_step = span.resumed && sys.steps() == span.restored_steps;
-    if (no_step && span.contacts_saved >= 0) {
-      s.set("contacts_final", static_cast<std::uint64_t>(span.contacts_saved));
-      s.set("wall_contacts_final", static_cast<std::uint64_t>(span.wall_contacts_saved));
-    } else {
-      s.set("contacts_final", sys.stats().contacts);
-      s.set("wall_contacts_final", sys.stats().wall_contacts);
-    }
-    s.set("kinetic_energy_final_J", sys.particles().kinetic_energy());
-    s.set("kinetic_energy_max_J", ke_max);
-    checkpoints.at(sys, ke_max, true);  // every finished run ends with DIR/checkpoint.h5
-    s.set("state_hash", state_hash(sys.particles()));
-    s.set("checkpoint", "checkpoint.h5");
-    if (!span.started_from.empty()) s.set("started_from", span.started_from);
-    s.set("checkpoint_write_seconds", checkpoints.seconds_writing());
-    if (scene.extruder) scene.extruder->finish(c, sys, scene.law, s, out.staging());
-    if (!scene.extruder) report_poured_bed(sys, s);  // a pour: bulk density, surface slope
-    const bool files = !output.summary_only;
-    if (!dem_runs.empty() && files)
-      for (auto& tb : coupling_tables(dem_runs.back().outcome.transition, plug, history))
-        scene.measurements->add_table(std::move(tb));
-    if (files) scene.measurements->finish(sys, scene.extruder.get(), s, out.staging());
-    if (files && scene.extruder)  // intake-, screw- or feed-limited (docs/summary.md)
-      report_feed_limit(c, sys, *scene.extruder, scene.measurements->along(), s);
-    if (coupling) report_coupling(c, *coupling, dem_runs, history, plug, converged, coupling_error, s);
-    if (!dem_runs.empty()) {
-      const auto& t = dem_runs.back().outcome.transition;
-      fmt::print("feedzone: feed section: {}; G = {:.5g} kg/h; ", t.describe(),
-                 dem_runs.back().outcome.mass_flow * 3600);
-      if (plug)
-        fmt::print("plug from x = {:.4g} m at {:.4g} Pa to x = {:.4g} m: {:.4g} Pa; {} DEM run(s)\n",
-                   plug->section_start, plug->interface.stress, plug->section_end,
-                   plug->pressure_out(), history.size());
-      else
-        fmt::print("no plug section; {} DEM run(s)\n", history.size());
-    }
-    if (opt.before_final_write) opt.before_final_write();
-    write_case_files(c, out.staging());
-    s.write(out.path("summary.json"));
-    // A run that failed (escapes, a pre-fill that did not settle, the coupling) keeps what was
-    // there and leaves its own results in the staging folder.
-    const int rc = scene.extruder ? scene.extruder->exit_code() : 0;  // says why on stderr
-    if (rc != 0 || coupling_rc != 0) {
-      fmt::print("{}", result_block(s.json(), out.staging()));
-      fmt::print(stderr, "feedzone: {}\n", out.keep_partial());
-      return coupling_rc != 0 ? coupling_rc : rc;
-    }
-    out.commit();
-    fmt::print("feedzone: results in {}\n", out.dir().string());
-    // The figures, from the committed results (a missing matplotlib is a warning, not a failure).
-    if (!output.summary_only && output.plots) {
-      try {
-        const auto figures = make_plots(out.dir());
-        fmt::print("feedzone: {} figure(s) in {}\n", figures.size(), (out.dir() / "figures").string());
-      } catch (const std::exception& e) {
-        fmt::print(stderr, "feedzone: warning: no figures: {}\n", e.what());
-      }
-    }
-    fmt::print("{}", result_block(s.json(), out.dir()));
-    return 0;
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - r.t0).count();
+    const FeedSectionReport f =
+        r.coupling && !finished(scene) ? feed_section(r, wall_dem) : FeedSectionReport{};
+    const Summary s = summarise(r, f);
+    return write_outputs(r, s, f.rc);
   } catch (const Interrupted& e) {
-    const std::string where = checkpoints.explain(e.what(), sys);
+    const std::string where = r.checkpoints->explain(e.what(), sys);
     fmt::print(stderr, "\nfeedzone: {}\n", where);
     return 128 + e.signal;
   } catch (const std::exception& e) {
     // Input errors keep their kind (exit 2); a run that stopped says where its last good
     // checkpoint is, or that it wrote none.
-    if (dynamic_cast<const InputError*>(&e)) out.fail(e);
+    if (dynamic_cast<const InputError*>(&e)) r.out->fail(e);
     // A stability guard stops a resumed run at the same step again: say how to go on instead.
     const bool repeats = dynamic_cast<const dem::StabilityError*>(&e) != nullptr;
-    out.fail(std::runtime_error(checkpoints.explain(e.what(), sys, repeats)));
+    r.out->fail(std::runtime_error(r.checkpoints->explain(e.what(), sys, repeats)));
   }
   return 0;
+}
+
+}  // namespace
+
+int run_case(const Case& c, const RunOptions& opt) {
+  Running r(c, opt);
+  set_up(r, nullptr);
+  return run_set_up(r);
+}
+
+int run_resumed(const Case& c, const RunOptions& opt, const CheckpointData& checkpoint) {
+  Running r(c, opt);
+  set_up(r, &checkpoint);
+  return run_set_up(r);
 }
 
 }  // namespace fz::coupling

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "app/config/case.hpp"
 #include "dem/engine/system.hpp"
@@ -20,6 +21,10 @@ struct RunOptions {
   // a stopped run in its own staging folder.
   std::filesystem::path from;
   std::filesystem::path resume_file;
+  // --resume: overrides of the stored case (only run.duration, to extend the run: resume_run).
+  std::vector<std::string> resume_sets;
+  // Set by resume_run when a finished run is extended: the snapshot its end wrote is dropped.
+  bool drop_final_snapshot = false;
   // Tests only: called after each periodic checkpoint (a throw here is a run that fails then).
   std::function<void(const dem::System&)> after_checkpoint;
   // Tests only: called after the final checkpoint, before summary.json is written (a throw here
@@ -33,6 +38,9 @@ struct RunOptions {
 // Returns the process exit code (0 on success). Throws InputError for bad input found at set-up
 // and other exceptions for failures during the run.
 int run_case(const Case& c, const RunOptions& opt);
+// The same for a run resumed from `checkpoint` (already read from opt.resume_file; resume_run).
+struct CheckpointData;
+int run_resumed(const Case& c, const RunOptions& opt, const CheckpointData& checkpoint);
 
 // What `feedzone check` runs: the set-up of `feedzone run` without its steps (the scene with its
 // insertion, the time step, the coupling's and the observers' checks), throwing the same

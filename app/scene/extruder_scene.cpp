@@ -418,4 +418,81 @@ int ExtruderScene::exit_code() const {
   return rc;
 }
 
+namespace {
+
+// The driver's real-valued state under its checkpoint names (unit in the name).
+constexpr std::pair<const char*, double ExtruderScene::*> kSavedReals[] = {
+    {"extruder.t_start_s", &ExtruderScene::t_start},
+    {"extruder.turned_rad", &ExtruderScene::turned},
+    {"extruder.rpm_now", &ExtruderScene::rpm_now},
+    {"extruder.stop_time_s", &ExtruderScene::stop_time},
+    {"extruder.settled_time_s", &ExtruderScene::settled_time},
+    {"extruder.torque_sum_Nms", &ExtruderScene::torque_sum},
+    {"extruder.power_sum_J", &ExtruderScene::power_sum},
+    {"extruder.rotating_time_s", &ExtruderScene::rotating_time},
+    {"extruder.torque_now_Nm", &ExtruderScene::torque_now},
+};
+
+}  // namespace
+
+void ExtruderScene::save(CheckpointMeta& m) const {
+  for (const auto& [name, member] : kSavedReals) m.reals[name] = this->*member;
+  m.integers["extruder.stopped"] = stopped ? 1 : 0;
+  m.integers["extruder.settled"] = settled ? 1 : 0;
+  m.integers["extruder.steps_run"] = static_cast<std::int64_t>(steps_run);
+  m.integers["extruder.escaped"] = static_cast<std::int64_t>(guard.count());
+  m.integers["extruder.escape_checks"] = static_cast<std::int64_t>(guard.checks() + escape_checks_before);
+  m.integers["extruder.discharged_at_start"] = static_cast<std::int64_t>(discharged_at_start);
+  m.integers["extruder.crossings_at_start"] = crossings_at_start;
+  if (back_pressure_wall) back_pressure_wall->save(m);
+  if (feed) {
+    m.rng_state = feed->rng().state();
+    m.rng_in_use = true;
+    m.integers["extruder.feed_inserted"] = static_cast<std::int64_t>(feed->inserted());
+  }
+}
+
+void ExtruderScene::restore(const CheckpointMeta& m, const std::filesystem::path& file) {
+  const auto missing = [&](const char* k) {
+    return InputError({fmt::format(
+        "{}: the checkpoint has no /driver attribute {}: it was not written by `feedzone run`, "
+        "so it cannot be resumed (start a run from it with `feedzone run CASE --from FILE`)",
+        file.string(), k)});
+  };
+  const auto integer = [&](const char* k) {
+    const auto it = m.integers.find(k);
+    if (it == m.integers.end()) throw missing(k);
+    return it->second;
+  };
+  // Kept since format 2 was written by later versions; absent ones count from zero.
+  const auto optional = [&](const char* k) {
+    const auto it = m.integers.find(k);
+    return it == m.integers.end() ? std::int64_t{0} : it->second;
+  };
+  if (integer("extruder.escaped") > 0)
+    throw InputError({fmt::format(
+        "{}: {} pellet(s) had escaped through the walls before this checkpoint; the run failed "
+        "and is not resumed (start a new one from it with --from if that is wanted)",
+        file.string(), integer("extruder.escaped"))});
+  for (const auto& [name, member] : kSavedReals) {
+    const auto it = m.reals.find(name);
+    if (it == m.reals.end()) throw missing(name);
+    this->*member = it->second;
+  }
+  stopped = integer("extruder.stopped") != 0;
+  settled = integer("extruder.settled") != 0;
+  steps_run = static_cast<std::uint64_t>(integer("extruder.steps_run"));
+  escape_checks_before = static_cast<std::uint64_t>(optional("extruder.escape_checks"));
+  discharged_at_start = static_cast<std::uint64_t>(optional("extruder.discharged_at_start"));
+  crossings_at_start = optional("extruder.crossings_at_start");
+  if (feed) {
+    if (!m.rng_in_use)
+      throw InputError({fmt::format("{}: the case feeds pellets but the checkpoint has no feed "
+                                    "generator state",
+                                    file.string())});
+    feed->rng().set_state(m.rng_state);
+    feed->set_inserted(static_cast<std::uint64_t>(integer("extruder.feed_inserted")));
+  }
+}
+
 }  // namespace fz::coupling

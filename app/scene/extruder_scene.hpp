@@ -105,9 +105,16 @@ struct ExtruderScene {
   // Non-empty when pellets escaped: names the wall, the pellet, where and when.
   std::string escape_report() const;
 
+  // The driver's state, by name ("extruder.*", with the plate's "back_pressure.*" and the feed's
+  // generator): what advance() reads to decide the feed batches, the speed and the pre-fill's
+  // stop and settling, and the sums its summary reports, so that a resumed run continues exactly.
+  void save(CheckpointMeta& m) const;
+  // Takes it back for --resume (InputError naming the file and the missing value; a run whose
+  // pellets had escaped is not resumed).
+  void restore(const CheckpointMeta& m, const std::filesystem::path& file);
+
   // At the end of a run, before summary.json is written: the extruder's summary keys and, for a
-  // settled pre-fill, its checkpoint in `folder` (through write_checkpoint of
-  // app/output/checkpoint.hpp when that exists; otherwise the summary says it was skipped).
+  // settled pre-fill, its checkpoint in `folder` (app/output/checkpoint.hpp).
   void finish(const Case& c, const dem::System& sys, const std::string& law, Summary& s,
               const std::filesystem::path& folder) const;
   // After the results are committed: 1 (with the reason on stderr) when pellets escaped or a

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "dem/engine/system.hpp"
+#include "dem/engine/system_state.hpp"
 
 namespace fz::test {
 
@@ -19,6 +20,16 @@ inline void expect_same_state(const dem::System& a, const dem::System& b) {
   }
   EXPECT_EQ(a.time(), b.time());
   EXPECT_EQ(a.steps(), b.steps());
+}
+
+// The same for two saved states (checkpoints).
+inline void expect_same_state(const dem::SystemState& a, const dem::SystemState& b) {
+  ASSERT_EQ(a.id, b.id);
+  ASSERT_EQ(a.x, b.x);
+  ASSERT_EQ(a.v, b.v);
+  ASSERT_EQ(a.w, b.w);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.steps, b.steps);
 }
 
 }  // namespace fz::test
