@@ -684,15 +684,7 @@ void draw_pareto(const fs::path& dir) {
 
 int run_study(const StudyOptions& opt) {
   const StudyPlan plan = plan_study(opt);
-  BatchOptions bo;
-  bo.name = "study";
-  bo.case_file = opt.case_file;
-  bo.from = opt.from;
-  bo.out_dir = opt.out_dir;
-  bo.force = opt.force;
-  bo.run = opt.run;
-  bo.resume = opt.resume;
-  Batch batch(std::move(bo), plan.jobs);
+  Batch batch(opt, plan.jobs);  // the batch's part of the options
   std::cout << fmt::format("study: {} runs of {} knobs, {} distinct\n", plan.runs.size(),
                            plan.spec.knobs.size(), plan.jobs.size());
   fs::create_directories(opt.out_dir);

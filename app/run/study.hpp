@@ -154,20 +154,16 @@ std::vector<Recommendation> recommend(const StudySpec& spec, const std::vector<S
 
 // --- The command ---------------------------------------------------------------------------------
 
-struct StudyOptions {
-  std::filesystem::path case_file;
+// The batch's own (case_file, from, out_dir, force; run and resume for tests, default run_case
+// and resume_run: app/run/sweep.hpp), and the study's.
+struct StudyOptions : BatchOptions {
+  StudyOptions() { name = "study"; }
   std::vector<std::string> knobs, references, sets;  // as given on the command line
-  std::filesystem::path from;
   int threads = 0;
-  std::filesystem::path out_dir;
-  bool force = false;
   bool plot = true;         // pareto.png through scripts/study_report.py (a warning when it fails)
   bool check_setup = true;  // build every run's scene before the first run (the time step check)
   StudyTolerances tolerances;
   bool measure_cpu = true;  // false: compare wall_seconds only (tests, whose runs take no time)
-  // Tests only: what runs one case and resumes a stopped one (default run_case, resume_run).
-  std::function<int(const Case&, const RunOptions&)> run;
-  std::function<int(const std::filesystem::path&, RunOptions)> resume;
 };
 
 // The runs of the study and the jobs they map onto (runs whose cases resolve to the same hash and

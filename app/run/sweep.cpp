@@ -437,6 +437,12 @@ Batch::Batch(BatchOptions opt, std::vector<BatchJob> jobs)
     plans_.push_back(plan);
     force_.push_back(force);
   }
+  // A case of only [plug*] sections has no DEM to run: `feedzone plug` solves it, per value.
+  if (!cases_.empty() && plug_only(cases_.front()))
+    errors.push_back(fmt::format(
+        "{}: {} declares only [plug*] sections, and {} runs the DEM for each value; solve each "
+        "value with `feedzone plug {} --set KEY=VALUE` instead",
+        opt_.name, opt_.case_file.string(), opt_.name, opt_.case_file.string()));
   if (!errors.empty()) throw InputError(errors);
   states_.resize(jobs_.size());
 }
@@ -505,15 +511,7 @@ int run_sweep(const SweepOptions& opt) {
     job.overrides.insert(job.overrides.end(), p.overrides.begin(), p.overrides.end());
     jobs.push_back(std::move(job));
   }
-  BatchOptions bo;
-  bo.name = "sweep";
-  bo.case_file = opt.case_file;
-  bo.from = opt.from;
-  bo.out_dir = opt.out_dir;
-  bo.force = opt.force;
-  bo.run = opt.run;
-  bo.resume = opt.resume;
-  Batch batch(std::move(bo), std::move(jobs));
+  Batch batch(opt, std::move(jobs));  // the batch's part of the options
 
   std::vector<PointState> pts;
   for (std::size_t k = 0; k < points.size(); ++k) pts.push_back({points[k], batch.dir(k), {}});

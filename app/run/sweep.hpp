@@ -92,6 +92,8 @@ struct BatchState {
   std::string error;  // failed runs: what went wrong
 };
 
+// What every run of a batch shares; `feedzone sweep` and `study` take it as the base of their
+// own options (SweepOptions, StudyOptions) and hand it to their Batch as it is.
 struct BatchOptions {
   std::string name = "sweep";  // the command, in messages
   std::filesystem::path case_file;
@@ -132,17 +134,14 @@ class Batch {
 // summary.json; NaN when the file, the key or a number there is missing.
 double summary_number(const std::filesystem::path& summary_json, const std::string& dotted_key);
 
-struct SweepOptions {
-  std::filesystem::path case_file;
+// The batch's own (case_file, from: every run starts from this checkpoint, out_dir, force: run
+// every value again, replacing earlier results; run and resume for tests, default run_case and
+// resume_run), and the sweep's.
+struct SweepOptions : BatchOptions {
+  SweepOptions() { name = "sweep"; }
   std::vector<std::string> sets;  // the --set arguments as given
-  std::filesystem::path from;     // --from: every run starts from this checkpoint
   int threads = 0;
-  std::filesystem::path out_dir;
-  bool force = false;  // run every value again, replacing earlier results
-  bool plot = true;    // write sweep.png through scripts/plot_results.py (a warning when it fails)
-  // Tests only: what runs one case and resumes a stopped one (default run_case, resume_run).
-  std::function<int(const Case&, const RunOptions&)> run;
-  std::function<int(const std::filesystem::path&, RunOptions)> resume;
+  bool plot = true;  // write sweep.png through scripts/plot_results.py (a warning when it fails)
 };
 
 // Returns 0 when every run finished with 0, else 1 (sweep.csv/json are written either way).

@@ -267,6 +267,26 @@ TEST(Sweep, AnOverrideThatDoesNotValidateNamesTheValue) {
   EXPECT_FALSE(fs::exists(tmp.path() / "sweep"));
 }
 
+// A case of only [plug*] sections has no DEM run to sweep: refused before any run or file, with
+// the command that solves it per value.
+TEST(Sweep, APlugOnlyCaseIsRefusedBeforeAnyRun) {
+  TempDir tmp;
+  FakeRuns fake;
+  SweepOptions o = fake.options(tmp.path() / "sweep");
+  o.case_file = fs::path(FZ_SOURCE_DIR) / "cases" / "seed" / "plug-table2.toml";
+  o.sets = {"plug_operation.screw_speed_rpm=40,70"};
+  try {
+    run_sweep(o);
+    FAIL() << "a plug-only case was swept as DEM runs";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares only [plug*] sections"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("feedzone plug"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(fake.runs, 0);
+  EXPECT_FALSE(fs::exists(tmp.path() / "sweep"));
+}
+
 // The command line: exit 2 and a message for missing or bad arguments.
 int feedzone(const TempDir& tmp, const std::string& args, std::string& err) {
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
