@@ -4,7 +4,6 @@
 #include "app/run/plug_alone.hpp"
 
 #include <fmt/format.h>
-#include <hdf5.h>
 
 #include <cctype>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include "app/output/figures.hpp"
 #include "app/run/exit_codes.hpp"
 #include "app/output/output_dir.hpp"
+#include "app/output/results_file.hpp"
 #include "app/output/summary.hpp"
 #include "app/version.hpp"
 #include "plug/errors.hpp"
@@ -27,52 +27,16 @@ namespace fz::coupling {
 
 namespace {
 
-// ----------------------------------------------------------------------------------------------
-// HDF5 output with RAII handles.
-class H5Handle {
- public:
-  H5Handle(hid_t id, herr_t (*close)(hid_t), const char* what) : id_(id), close_(close) {
-    if (id_ < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
-  }
-  ~H5Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  H5Handle(const H5Handle&) = delete;
-  H5Handle& operator=(const H5Handle&) = delete;
-  hid_t get() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-void h5_string_attribute(hid_t obj, const char* name, const std::string& value) {
-  H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
-  H5Tset_size(type.get(), value.size() + 1);
-  H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
-  H5Handle attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                "H5Acreate2");
-  if (H5Awrite(attr.get(), type.get(), value.c_str()) < 0)
-    throw std::runtime_error("HDF5: H5Awrite failed");
-}
-
-void h5_double_attribute(hid_t obj, const char* name, double value) {
-  H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
-  H5Handle attr(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                H5Aclose, "H5Acreate2");
-  if (H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0)
-    throw std::runtime_error("HDF5: H5Awrite failed");
-}
-
-struct Column {
+// One column of the profile: its name, unit, meaning and how it is read off a profile point.
+struct ProfileColumn {
   const char* name;
   const char* unit;
   const char* doc;
   double (*get)(const fz::plug::ProfilePoint&);
 };
 
-const std::vector<Column>& columns() {
-  static const std::vector<Column> c = {
+const std::vector<ProfileColumn>& columns() {
+  static const std::vector<ProfileColumn> c = {
       {"position", "m", "axial position from the plug inlet",
        [](const auto& p) { return p.position; }},
       {"pressure", "Pa", "plug pressure (down-channel stress)",
@@ -97,34 +61,29 @@ const std::vector<Column>& columns() {
   return c;
 }
 
+// profile.h5 through the results writer (app/output/results_file.hpp), like a run's results.h5:
+// the root's attributes (format, feedzone_version, model, mass_flow_kg_per_s) and the group
+// /profile, one dataset per column with its unit and doc.
 void write_hdf5(const std::filesystem::path& file, const fz::plug::PlugSolution& s) {
-  H5Handle f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-             "H5Fcreate");
-  h5_string_attribute(f.get(), "feedzone_version", fz::version);
-  h5_string_attribute(f.get(), "model", fz::plug::to_string(s.model));
-  h5_double_attribute(f.get(), "mass_flow_kg_per_s", s.mass_flow);
-  H5Handle grp(H5Gcreate2(f.get(), "profile", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-               "H5Gcreate2");
-  const hsize_t n = s.profile.size();
-  std::vector<double> buf(n);
-  for (const Column& c : columns()) {
-    for (hsize_t i = 0; i < n; ++i) buf[i] = c.get(s.profile[i]);
-    H5Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
-    H5Handle ds(H5Dcreate2(grp.get(), c.name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                           H5P_DEFAULT),
-                H5Dclose, "H5Dcreate2");
-    if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) {
-      throw std::runtime_error("HDF5: H5Dwrite failed");
-    }
-    h5_string_attribute(ds.get(), "units", c.unit);
-    h5_string_attribute(ds.get(), "description", c.doc);
+  Table root;
+  root.group = "/";
+  root.text["model"] = fz::plug::to_string(s.model);
+  root.reals["mass_flow_kg_per_s"] = s.mass_flow;
+  Table profile;
+  profile.group = "profile";
+  profile.text["about"] = "the plug's profile along the section, one row per output point";
+  for (const ProfileColumn& c : columns()) {
+    std::vector<double> v(s.profile.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = c.get(s.profile[i]);
+    profile.columns.push_back(Column::real(c.name, c.unit, c.doc, v));
   }
+  write_results(file, {root, profile});
 }
 
 void write_csv(const std::filesystem::path& file, const fz::plug::PlugSolution& s) {
   std::ofstream out(file);
   bool first = true;
-  for (const Column& c : columns()) {
+  for (const ProfileColumn& c : columns()) {
     out << (first ? "" : ",") << c.name << "[" << c.unit << "]";
     first = false;
   }
@@ -132,7 +91,7 @@ void write_csv(const std::filesystem::path& file, const fz::plug::PlugSolution& 
   out.precision(12);
   for (const auto& p : s.profile) {
     first = true;
-    for (const Column& c : columns()) {
+    for (const ProfileColumn& c : columns()) {
       out << (first ? "" : ",") << c.get(p);
       first = false;
     }
