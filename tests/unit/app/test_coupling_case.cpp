@@ -71,26 +71,15 @@ TEST(HandoffCase, SolvesTheSectionFromTheCasePlugSections) {
   EXPECT_EQ(h.solution.pressure_in, 800.0);
   EXPECT_EQ(h.solution.mass_flow, 0.0125);
   EXPECT_DOUBLE_EQ(h.solution.profile.front().bulk_density, 0.555 * 945.0);
-  // The expected values from the textbook formulas (tests/darnell_mol_reference.hpp) on the
-  // case's plug sections: the default flow_area "channel" (eq (1.2)), rho_b = 0.555 x 945.
-  const fz::test::DarnellMolReference ref;
-  ASSERT_DOUBLE_EQ(ref.rho, 0.555 * 945.0);
-  // Open-discharge comparison: theta0 of eq (1.6) in eq (1.3), 0.9704 kg/h/rpm (docs/coupling.md §3).
-  ASSERT_TRUE(h.open_discharge.has_value());
-  const double g0 = ref.specific_output(ref.theta0(), ref.channel_area());
-  EXPECT_NEAR(h.open_discharge->specific_output, g0, 1e-9 * g0);
-  EXPECT_NEAR(g0, 0.9704, 5e-5);
-  // 45 kg/h is below G0 = 97 kg/h: the pressure rises, exponentially (eq 1.7), at the gradient
-  // of the angle that carries G.
+  // The case's plug sections are the seed's channel (default flow_area "channel", eq (1.2)):
+  // the end pressure is the exponential of eq (1.7) that tests/unit/coupling/test_feed_section.cpp
+  // checks on the typed input, 4.68e5 Pa (docs/coupling.md §3).
+  const fz::test::DarnellMolReference ref;  // rho_b = 0.555 x 945
   const double a = ref.dlnP_dl(ref.theta_for_mass_flow(0.0125, ref.channel_area()));
-  const double g = h.solution.profile.front().log_pressure_gradient;
-  EXPECT_NEAR(g, a, 1e-9 * a);
-  const double P_end = 800.0 * std::exp(a * (0.508 - 0.1524));
-  EXPECT_NEAR(h.pressure_out() / P_end, 1.0, 1e-7);
-  EXPECT_NEAR(P_end, 4.68e5, 0.005e5);  // docs/coupling.md §3
-  std::printf("hand-off: G = 45 kg/h from x = 0.1524 m at 800 Pa -> %.6g Pa at 0.508 m; open "
-              "discharge %.4f kg/h/rpm\n",
-              h.pressure_out(), h.open_discharge->specific_output);
+  EXPECT_NEAR(h.pressure_out() / (800.0 * std::exp(a * (0.508 - 0.1524))), 1.0, 1e-7);
+  ASSERT_TRUE(h.open_discharge.has_value());
+  EXPECT_NEAR(h.open_discharge->specific_output,
+              ref.specific_output(ref.theta0(), ref.channel_area()), 1e-9);
 
   // "case": the [plug_bulk_density] law instead of the DEM's value.
   TempDir t2;
