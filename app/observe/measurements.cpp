@@ -831,8 +831,10 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
   }
   // A run extended to a later end (run --resume --set run.duration) has its averaging window
   // start later than the one saved: while no observation has reached that start the window
-  // restarts there, as a run straight to the new end has it; past it, the saved start stays.
-  if (own_start > window_start_) {
+  // restarts there, as a run straight to the new end has it; past it, the saved start stays. (A
+  // plain resume recomputes its own start from the restored clock: equal to a rounding, which
+  // half a step's slack leaves alone.)
+  if (own_start > window_start_ + 0.5 * dt_) {
     if (times_.empty() || times_.back() < own_start - 0.5 * dt_)
       restart_averaging(own_start);
     else
