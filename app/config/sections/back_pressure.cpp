@@ -34,17 +34,21 @@ static void check_stiffness(const Case& c, std::vector<std::string>& errors) {
   const double overlap = overlap_fraction(P, d, k);
   if (overlap <= bound) return;
   const double k_needed = overlap_fraction(P, d, 1.0) / bound;
+  // A time step the case gives must shrink with the stiffer spring; an automatic one (run.dt = 0)
+  // follows it by itself.
+  const bool dt_given = c.has("run.dt") && c.real("run.dt") > 0;
   errors.push_back(fmt::format(
       "{}: contact.stiffness = {} N/m ({}) cannot carry {} = {} Pa: the static overlap would be "
       "{:.3g} % of particles.diameter = {} m (pi P d / (k Z phi), Z = 6, phi = 0.55), above "
-      "back_pressure.max_overlap = {:.3g} %. Raise contact.stiffness to at least {:.4g} N/m (and "
-      "shrink run.dt as k^-1/2), or lower {}, or allow a larger back_pressure.max_overlap "
+      "back_pressure.max_overlap = {:.3g} %. Raise contact.stiffness to at least {:.4g} N/m ({}), "
+      "or lower {}, or allow a larger back_pressure.max_overlap "
       "(allowed range (0, 0.5]) (docs/coupling.md §2.3)",
       c.where(stated ? "back_pressure.max_pressure" : "back_pressure.pressure"), k,
       c.where("contact.stiffness"),
       stated ? "back_pressure.max_pressure" : "back_pressure.pressure (the largest pressure; "
                                               "back_pressure.max_pressure left out)",
       P, 100 * overlap, d, 100 * bound, k_needed,
+      dt_given ? "and shrink run.dt as k^-1/2" : "the automatic run.dt follows it as k^-1/2",
       stated ? "back_pressure.max_pressure" : "back_pressure.pressure"));
 }
 
