@@ -42,6 +42,16 @@ double runnable_others() {
   return 0;
 }
 
+// Executes this program again with passive waiting and `why` for its header line; returns only
+// if the exec failed (no /proc), with the environment as it was.
+void reexec_passive(char** argv, const std::string& why) {
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  setenv(kMarker, why.c_str(), 1);
+  execv("/proc/self/exe", argv);
+  unsetenv("OMP_WAIT_POLICY");
+  unsetenv(kMarker);
+}
+
 double load_average_1min() {
   std::ifstream in("/proc/loadavg");
   double l = 0;
@@ -80,13 +90,8 @@ void adapt_wait_policy(char** argv, int threads) {
   const int nt = threads > 0 ? threads : omp_get_max_threads();
   if (nt <= 1) return;
   if (mode == "passive") {
-    const std::string why =
-        "threads wait passively (OMP_WAIT_POLICY=PASSIVE): FEEDZONE_WAIT_POLICY=passive";
-    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-    setenv(kMarker, why.c_str(), 1);
-    execv("/proc/self/exe", argv);
-    unsetenv("OMP_WAIT_POLICY");
-    unsetenv(kMarker);
+    reexec_passive(argv,
+                   "threads wait passively (OMP_WAIT_POLICY=PASSIVE): FEEDZONE_WAIT_POLICY=passive");
     return;
   }
   // Five samples 10 ms apart, the median: a task that runs for an instant is not a busy core.
@@ -97,13 +102,7 @@ void adapt_wait_policy(char** argv, int threads) {
   }
   std::nth_element(s.begin(), s.begin() + 2, s.end());
   const WaitPolicyChoice c = choose_wait_policy(cores, nt, s[2], load_average_1min());
-  if (!c.passive) return;
-  setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-  setenv(kMarker, c.why.c_str(), 1);
-  execv("/proc/self/exe", argv);
-  // exec failed (no /proc): go on with the default policy.
-  unsetenv("OMP_WAIT_POLICY");
-  unsetenv(kMarker);
+  if (c.passive) reexec_passive(argv, c.why);  // if the exec fails: the default policy
 }
 
 std::string wait_policy_note() {
