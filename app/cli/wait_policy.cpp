@@ -14,6 +14,8 @@
 #include <string>
 #include <thread>
 
+#include "app/config/case.hpp"
+
 namespace fz::coupling {
 
 namespace {
@@ -84,6 +86,10 @@ void adapt_wait_policy(char** argv, int threads) {
   if (std::getenv(kMarker) != nullptr) return;  // chosen already (this is the re-executed run)
   const char* mode_env = std::getenv("FEEDZONE_WAIT_POLICY");
   const std::string mode = mode_env != nullptr ? mode_env : "auto";
+  if (mode != "auto" && mode != "keep" && mode != "passive")
+    throw InputError({fmt::format("the environment's FEEDZONE_WAIT_POLICY = \"{}\": allowed are "
+                                  "\"auto\" (the default), \"keep\" and \"passive\"",
+                                  mode)});
   if (mode == "keep") return;
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;  // the user's choice
   const int cores = usable_cores();

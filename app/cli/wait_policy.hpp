@@ -32,7 +32,8 @@ WaitPolicyChoice choose_wait_policy(int cores, int threads, double others, doubl
 // `threads` OpenMP threads (0: the runtime's default) and, where the rule says passive and the
 // environment sets no OMP_WAIT_POLICY, executes this program again with argv unchanged and
 // OMP_WAIT_POLICY=PASSIVE (it does not return then). FEEDZONE_WAIT_POLICY=keep turns it off,
-// FEEDZONE_WAIT_POLICY=passive chooses passive whatever the load (auto, the default, decides).
+// FEEDZONE_WAIT_POLICY=passive chooses passive whatever the load (auto, the default, decides);
+// any other value is refused (InputError) before anything is written.
 void adapt_wait_policy(char** argv, int threads);
 
 // The line a run prints in its header about the wait policy ("" when the default was kept on

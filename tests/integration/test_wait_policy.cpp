@@ -81,5 +81,16 @@ TEST(WaitPolicy, AUserPolicyIsNeverChanged) {
   EXPECT_EQ(r.out.find("threads wait passively"), std::string::npos) << r.out;
 }
 
+TEST(WaitPolicy, AnUnknownChoiceIsRefusedBeforeAnythingIsWritten) {
+  TempDir tmp;
+  tmp.write("box.toml", box_case());
+  const auto r = run_feedzone_with_env(tmp, "run box.toml --out typo --threads 2",
+                                       "unset OMP_WAIT_POLICY; FEEDZONE_WAIT_POLICY=pasive ");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("FEEDZONE_WAIT_POLICY = \"pasive\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"keep\" and \"passive\""), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "typo"));
+}
+
 }  // namespace
 }  // namespace fz::coupling
