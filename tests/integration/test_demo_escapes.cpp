@@ -4,6 +4,9 @@
 // its fed part, the two-thread run of seed 1 stopped at t = 1.163 s: a pellet thrown out of a pinch
 // flew over the top of the throat's walls, and beside the column the barrel saw it 23 diameters
 // outside its surface (docs/stability.md).
+// The suite runs the two that reproduced the failures before the change (two threads seed 1, one
+// thread seed 3; about 40 s each); the other four only with FZ_SOAK=1 in the environment
+// (`FZ_SOAK=1 ctest --test-dir build -R DemoEscapes`), to keep CI's time for new tests.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -36,6 +39,9 @@ class DemoEscapes : public ::testing::TestWithParam<DemoRun> {};
 // slower with the default policy here); the results do not depend on it.
 TEST_P(DemoEscapes, RunsToTheEndWithNoEscapes) {
   const auto [threads, seed] = GetParam();
+  const bool reproduced_a_failure = (threads == 2 && seed == 1) || (threads == 1 && seed == 3);
+  if (!reproduced_a_failure && std::getenv("FZ_SOAK") == nullptr)
+    GTEST_SKIP() << "a soak run: set FZ_SOAK=1 to run it";
   const fs::path exe = fs::path(FZ_BINARY_DIR) / "feedzone";
   if (!fs::exists(exe)) GTEST_SKIP() << "needs the feedzone binary (build the feedzone target)";
   test::TempDir tmp;
