@@ -1,6 +1,8 @@
 // The coupled run's set-up, its reading of one DEM run and its report (coupled_run.hpp).
 #include "app/run/coupled_run.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
@@ -65,8 +67,15 @@ CouplingSetup coupling_setup(const Case& c) {
   k.scale = ChannelScale{cfg.barrel.value().diameter, cfg.screw.value().lead, 0.0};
   k.dem_end = cfg.screw->length.value();
   k.pellet_density = cfg.particles.value().density;
-  k.revolutions = static_cast<double>(cfg.coupling.value().windows) *
-                  cfg.coupling->window_revolutions;
+  // A window is a whole number of observations (Measurements: round(window_revolutions x 360 /
+  // observe_every_deg), at least one), so a further run turns exactly the windows' observations:
+  // window_revolutions = 0.25 at 12 degrees is 8 observations, 96 degrees, not 90 (with 90 the
+  // second window of an iteration never completed).
+  const double every_deg = cfg.output.observe_every_deg;
+  const long per_window = std::max<long>(
+      1, std::lround(cfg.coupling.value().window_revolutions * 360.0 / every_deg));
+  k.revolutions = static_cast<double>(cfg.coupling->windows) *
+                  static_cast<double>(per_window) * every_deg / 360.0;
   // Where to hand over when no plug forms inside the DEM: the zone's upstream face, where the
   // bed carries the back pressure by construction (with the wall: as far upstream of the flights'
   // end, zone_length, left out 4 d; the plate is past the end). Without a zone there is no such place: the

@@ -31,7 +31,7 @@ struct CouplingSetup {
   ChannelScale scale;
   double dem_end = 0;     // screw.length [m]: the DEM's downstream boundary
   double pellet_density = 0;
-  double revolutions = 0;  // of one further DEM run in two-way mode: windows x window_revolutions
+  double revolutions = 0;  // of one further DEM run in two-way mode: the windows' whole observations
   // The channel criteria's reference packing (app/config/reference_packing_case.hpp), once
   // resolved (run_case, before the DEM runs); criteria.reference_packing holds its value.
   std::optional<ReferenceChoice> reference;

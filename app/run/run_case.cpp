@@ -284,7 +284,7 @@ FeedSectionReport feed_section(Running& r, double wall_dem) {
             "{}: the two-way coupling's further DEM runs are {} screw revolutions each and "
             "need a turning screw (kinematics at t = {:.6g} s: 0 rpm)",
             c.where("coupling.mode"), coupling.revolutions, sys.time())});
-      // windows x window_revolutions turns and half an observation interval more, so that
+      // the windows' whole observations and half an observation interval more, so that
       // rounding of the accumulated angle cannot cost the last observation.
       const double rad = 2 * std::numbers::pi * coupling.revolutions +
                          0.5 * r.output.observe_every_deg * std::numbers::pi / 180;

@@ -199,8 +199,11 @@ TEST(CouplingRun, HandoffValuesInTheSummaryAreTheDemsMeasuredValues) {
 // A pressure tolerance of 1e-12 cannot be met by a DEM at 300 pellets: the limit is certain.
 TEST(CouplingRun, TwoWayStopsAtTheIterationLimitWithTheHistory) {
   TempDir tmp;
+  // window_revolutions = 0.19 at 12 degrees: 5.7 observations, so a window is 6 (72 degrees); the
+  // first run's averaging window (the last quarter turn) holds one of them.
   const Ran r = run(tmp, "two", small_case("mode = \"two_way\"\nmax_iterations = 2\n"
-                                           "pressure_tolerance = 1e-12\n"));
+                                           "pressure_tolerance = 1e-12\n"
+                                           "window_revolutions = 0.19\n"));
   const json& s = r.summary;
   const json& c = s["coupling"];
   EXPECT_EQ(r.rc, 1) << s.dump(2);
@@ -211,17 +214,20 @@ TEST(CouplingRun, TwoWayStopsAtTheIterationLimitWithTheHistory) {
   EXPECT_NE(e.find("lower the relaxation or raise max_iterations"), std::string::npos) << e;
   EXPECT_EQ(s["coupling_iterations"], 2);
   ASSERT_TRUE(c["history"].contains("1"));
-  // The second run is at the relaxed pressure P_0 + 0.5 (P_plug,0 - P_0), for a further
-  // windows x window_revolutions = 0.2 turns plus half an observation interval (12 deg / 2 =
-  // 1/60 turn, so that rounding of the summed angle cannot cost the last observation), rounded up
-  // to whole steps of omega dt = 6.7e-5 turns.
+  // The second run is at the relaxed pressure P_0 + 0.5 (P_plug,0 - P_0), for a further two
+  // windows of 6 observations, 2 x 72 / 360 = 0.4 turns (not 2 x 0.19: a window is whole
+  // observations, and after 0.38 turns the second window would be one observation short), plus half an
+  // observation interval (12 deg / 2 = 1/60 turn, so that rounding of the summed angle cannot cost
+  // the last observation), rounded up to whole steps of omega dt = 6.7e-5 turns.
   const json& h0 = c["history"]["0"];
   const json& h1 = c["history"]["1"];
   EXPECT_NEAR(h1["back_pressure_Pa"].get<double>(),
               std::max(0.0, 20.0 + 0.5 * (h0["plug_pressure_Pa"].get<double>() - 20.0)), 1e-9);
   const double pad = 0.5 * 12.0 / 360.0, step_turns = 100.0 / 60.0 * 4e-5;
-  EXPECT_GE(h1["revolutions"].get<double>(), 0.2 + pad - 1e-9);
-  EXPECT_LE(h1["revolutions"].get<double>(), 0.2 + pad + step_turns + 1e-9);
+  const double turns = 2 * 72.0 / 360.0;
+  EXPECT_GE(h1["revolutions"].get<double>(), turns + pad - 1e-9);
+  EXPECT_LE(h1["revolutions"].get<double>(), turns + pad + step_turns + 1e-9);
+  EXPECT_EQ(h1["windows"].get<int>(), 2) << h1.dump();  // both windows of the further run complete
   EXPECT_EQ(c["iteration_cost"]["further_dem_runs"], 1);
   EXPECT_TRUE(std::filesystem::exists(r.dir / "summary.json"));  // results written on exit 1
   EXPECT_TRUE(std::filesystem::exists(r.dir / "results.h5"));
