@@ -22,6 +22,7 @@
 #include <omp.h>
 
 #include "app/scene/pellet_files.hpp"
+#include "dem/contact/contact_lanes.hpp"
 #include "dem/engine/insertion.hpp"
 #include "dem/engine/system.hpp"
 
@@ -133,6 +134,15 @@ int run_bench_command(const std::vector<std::string>& args) {
       ->check(CLI::IsMember({"sphere", "lentil", "cylinder"}));
   app.add_option("--height", sc.hins, "height of the insertion column [m] (fall)");
   app.add_option("--bed", bed, "LAMMPS data file of a settled bed (dense)");
+  std::string lanes = "auto", lane_use = "law";
+  app.add_option("--lanes", lanes,
+                 "contact lanes' instruction set: auto (the widest this CPU has) | generic | avx2 | "
+                 "avx512")
+      ->check(CLI::IsMember({"auto", "generic", "avx2", "avx512"}));
+  app.add_option("--lane-use", lane_use,
+                 "law (where the lanes measured faster: the default) | always | never (contact by "
+                 "contact)")
+      ->check(CLI::IsMember({"law", "always", "never"}));
   std::vector<std::string> rev(args.rbegin(), args.rend());
   try {
     app.parse(rev);
@@ -146,6 +156,18 @@ int run_bench_command(const std::vector<std::string>& args) {
                scene);
     return 2;
   }
+  if (lanes != "auto") {
+    dem::LaneIsa isa{};
+    dem::lane_isa_from_name(lanes, isa);
+    if (!dem::lane_isa_supported(isa)) {
+      fmt::print(stderr, "feedzone: error: bench --lanes {}: this CPU does not support it\n", lanes);
+      return 2;
+    }
+    dem::set_lane_isa(isa);
+  }
+  dem::set_lane_use(lane_use == "always"  ? dem::LaneUse::always
+                    : lane_use == "never" ? dem::LaneUse::never
+                                          : dem::LaneUse::by_law);
   omp_set_num_threads(threads);
 
   const double lead = 0.0508;
@@ -195,13 +217,14 @@ int run_bench_command(const std::vector<std::string>& args) {
       "feedzone bench scene={} law={} threads={} particles={} steps={} wall_s={:.3f} "
       "particle_steps_per_s={:.4g} per_core={:.4g} rebuilds={} pairs_in_list={} contacts={} "
       "wall_contacts={} setup_s={:.2f} pair_s={:.3f} walls_s={:.3f} neigh_s={:.3f} "
-      "integrate_s={:.3f}\n",
+      "integrate_s={:.3f} lanes={} lane_use={}\n",
       scene, sc.law, threads, sys.particles().size(), steps, wall, rate, rate / threads,
       sys.stats().rebuilds - rebuilds0, sys.stats().pair_candidates, sys.stats().contacts,
       sys.stats().wall_contacts, setup, sys.stats().pair_seconds - st0.pair_seconds,
       sys.stats().wall_seconds - st0.wall_seconds,
       sys.stats().neighbour_seconds - st0.neighbour_seconds,
-      sys.stats().integrate_seconds - st0.integrate_seconds);
+      sys.stats().integrate_seconds - st0.integrate_seconds,
+      dem::lane_isa_name(dem::lane_kernels().isa), lane_use);
   return 0;
 }
 

@@ -28,6 +28,7 @@
 #include "app/run/checkpointing.hpp"
 #include "app/run/coupled_run.hpp"
 #include "app/scene/dem_scene.hpp"
+#include "dem/contact/contact_lanes.hpp"
 #include "app/scene/extruder_scene.hpp"
 #include "app/observe/feed_limit.hpp"
 #include "coupling/feed_section.hpp"
@@ -377,6 +378,7 @@ Summary summarise(Running& r, const FeedSectionReport& f) {
   cs.set("hash", c.hash());
   s.set("case", cs);
   s.set("threads", r.threads);
+  s.set("contact_lanes", std::string(dem::lane_isa_name(dem::lane_kernels().isa)));
   s.set("steps", sys.steps());
   s.set("simulated_seconds", sys.time());
   s.set("wall_seconds", wall);
@@ -465,10 +467,11 @@ int run_set_up(Running& r) {
   dem::System& sys = scene.system;
   try {
     fmt::print("feedzone {}: {} particles, law {}, dt {:.4g} s ({}; stable limit {:.4g} s), {} "
-               "steps, {} thread(s)\n",
+               "steps, {} thread(s), contact lanes {}\n",
                fz::version, sys.particles().size(), scene.law, scene.time_step.dt,
                scene.time_step.automatic ? "automatic" : "from the case",
-               scene.time_step.stable_limit, r.span.end_step, r.threads);
+               scene.time_step.stable_limit, r.span.end_step, r.threads,
+               dem::lane_isa_name(dem::lane_kernels().isa));
     r.t0 = std::chrono::steady_clock::now();
     if (!r.span.restored.empty())
       fmt::print("  from {}: t = {:.6g} s, step {}\n", r.span.restored.string(), sys.time(),

@@ -60,8 +60,25 @@ struct LinearSpringDashpot {
 
   // evaluate() for every contact of a batch (contact_batch.hpp) in one loop the compiler
   // vectorises: the same operations in the same order, the branches as selects (x * 1 is exact).
+  // The history is in the batch's first lane_history working arrays (gather, scatter); Isa is a
+  // tag of the object that instantiates it (dem/contact/contact_lanes.hpp: one per instruction
+  // set), so every instruction set's copy has a name of its own.
+  static constexpr std::size_t lane_history = 3;
   template <class Hist>
-  void evaluate_batch(const ContactBatch& b, Hist* hist, Real dt) const {
+  static void gather(const ContactBatch& b, const Hist* hist) {
+    Real *__restrict hx = b.work(0), *__restrict hy = b.work(1), *__restrict hz = b.work(2);
+    for (std::size_t m = 0; m < b.size; ++m) {
+      const Vec3& t = hist[b.slot[m]].law.t;
+      hx[m] = t.x(), hy[m] = t.y(), hz[m] = t.z();
+    }
+  }
+  template <class Hist>
+  static void scatter(const ContactBatch& b, Hist* hist) {
+    const Real *__restrict hx = b.work(0), *__restrict hy = b.work(1), *__restrict hz = b.work(2);
+    for (std::size_t m = 0; m < b.size; ++m) hist[b.slot[m]].law.t = Vec3(hx[m], hy[m], hz[m]);
+  }
+  template <class Isa>
+  void lanes(const ContactBatch& b, Real dt) const {
     const std::size_t n = b.size;
     const std::size_t nl = (n + kContactLanes - 1) / kContactLanes * kContactLanes;
     const Real k = p.k, beta2 = 2.0 * p.beta, kt_dt = p.k_t * dt, mu = b.mu;
@@ -69,10 +86,6 @@ struct LinearSpringDashpot {
     Real* __restrict hx = b.work(0);
     Real* __restrict hy = b.work(1);
     Real* __restrict hz = b.work(2);
-    for (std::size_t m = 0; m < n; ++m) {
-      const Vec3& t = hist[b.slot[m]].law.t;
-      hx[m] = t.x(), hy[m] = t.y(), hz[m] = t.z();
-    }
     for (std::size_t m = n; m < nl; ++m) hx[m] = hy[m] = hz[m] = 0;
     const Real *__restrict nxa = b.nx, *__restrict nya = b.ny, *__restrict nza = b.nz;
     const Real *__restrict vxa = b.vx, *__restrict vya = b.vy, *__restrict vza = b.vz;
@@ -108,7 +121,6 @@ struct LinearSpringDashpot {
       fxa[m] = tx - fn * nx, fya[m] = ty - fn * ny, fza[m] = tz - fn * nz;
       fna[m] = fn;
     }
-    for (std::size_t m = 0; m < n; ++m) hist[b.slot[m]].law.t = Vec3(hx[m], hy[m], hz[m]);
   }
 };
 

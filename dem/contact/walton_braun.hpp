@@ -130,15 +130,41 @@ struct WaltonBraun {
   // evaluate() for every contact of a batch (contact_batch.hpp) in loops the compiler
   // vectorises: the same operations in the same order, each branch as a select of values both
   // sides computed (x * 1 is exact), the cube root of the degradation one contact after another
-  // between the two vector passes.
+  // between the two vector passes. The history is in the batch's first lane_history working
+  // arrays (gather, scatter); Isa is a tag of the object that instantiates it
+  // (dem/contact/contact_lanes.hpp: one per instruction set).
+  static constexpr std::size_t lane_history = 7;
   template <class Hist>
-  void evaluate_batch(const ContactBatch& b, Hist* hist, Real dt) const {
+  static void gather(const ContactBatch& b, const Hist* hist) {
+    Real *__restrict hx = b.work(0), *__restrict hy = b.work(1), *__restrict hz = b.work(2);
+    Real *__restrict am = b.work(3), *__restrict ts = b.work(4), *__restrict fo = b.work(5);
+    Real* __restrict hd = b.work(6);
+    for (std::size_t m = 0; m < b.size; ++m) {
+      const History& h = hist[b.slot[m]].law;
+      hx[m] = h.t.x(), hy[m] = h.t.y(), hz[m] = h.t.z();
+      am[m] = h.alpha_max, ts[m] = h.t_star, fo[m] = h.fn_old, hd[m] = h.dir;
+    }
+  }
+  template <class Hist>
+  static void scatter(const ContactBatch& b, Hist* hist) {
+    const Real *__restrict hx = b.work(0), *__restrict hy = b.work(1), *__restrict hz = b.work(2);
+    const Real *__restrict am = b.work(3), *__restrict ts = b.work(4), *__restrict fo = b.work(5);
+    const Real* __restrict hd = b.work(6);
+    for (std::size_t m = 0; m < b.size; ++m) {
+      History& h = hist[b.slot[m]].law;
+      h.t = Vec3(hx[m], hy[m], hz[m]);
+      h.alpha_max = am[m], h.t_star = ts[m], h.fn_old = fo[m];
+      h.dir = static_cast<int>(hd[m]);
+    }
+  }
+  template <class Isa>
+  void lanes(const ContactBatch& b, Real dt) const {
     const std::size_t n = b.size;
     const std::size_t nl = (n + kContactLanes - 1) / kContactLanes * kContactLanes;
     const Real k1 = p.k1, k2 = p.k2, k_o = p.k_o, mu = b.mu;
     const Real unload = 1.0 - p.k1 / p.k2;  // as in normal_force
     const bool degrade = p.gamma > 0, third = p.gamma == Real(1) / 3;
-    // History (gathered), then what pass 1 hands pass 2.
+    // History, then what pass 1 hands pass 2.
     Real *__restrict hx = b.work(0), *__restrict hy = b.work(1), *__restrict hz = b.work(2);
     Real *__restrict am = b.work(3), *__restrict ts = b.work(4), *__restrict fo = b.work(5);
     Real* __restrict hd = b.work(6);
@@ -148,11 +174,6 @@ struct WaltonBraun {
     Real *__restrict dpx_ = b.work(16), *__restrict dpy_ = b.work(17), *__restrict dpz_ = b.work(18);
     Real *__restrict dqx_ = b.work(19), *__restrict dqy_ = b.work(20), *__restrict dqz_ = b.work(21);
     Real *__restrict rest_ = b.work(22), *__restrict kt_ = b.work(23);
-    for (std::size_t m = 0; m < n; ++m) {
-      const History& h = hist[b.slot[m]].law;
-      hx[m] = h.t.x(), hy[m] = h.t.y(), hz[m] = h.t.z();
-      am[m] = h.alpha_max, ts[m] = h.t_star, fo[m] = h.fn_old, hd[m] = h.dir;
-    }
     for (std::size_t m = n; m < nl; ++m) hx[m] = hy[m] = hz[m] = am[m] = ts[m] = fo[m] = hd[m] = 0;
     const Real *__restrict nxa = b.nx, *__restrict nya = b.ny, *__restrict nza = b.nz;
     const Real *__restrict vxa = b.vx, *__restrict vya = b.vy, *__restrict vza = b.vz;
@@ -241,12 +262,6 @@ struct WaltonBraun {
       fya[m] = early ? -fn * ny : ty - fn * ny;
       fza[m] = early ? -fn * nz : tz - fn * nz;
       fna[m] = fn;
-    }
-    for (std::size_t m = 0; m < n; ++m) {
-      History& h = hist[b.slot[m]].law;
-      h.t = Vec3(hx[m], hy[m], hz[m]);
-      h.alpha_max = am[m], h.t_star = ts[m], h.fn_old = fo[m];
-      h.dir = static_cast<int>(hd[m]);
     }
   }
 };

@@ -8,6 +8,8 @@
 // associate the partner sums differently and agree to rounding).
 #include "dem/engine/system.hpp"
 
+#include "dem/contact/contact_lanes.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -133,15 +135,21 @@ struct ContactHistory {
   }
 };
 
-// Whether the pair loop evaluates the law in lanes (evaluate_batch) or contact by contact: where
-// it measured faster. Walton–Braun's lanes measured 3 % slower on the dense bed (their first pass
-// does not vectorise in GCC 12 and the history is gathered and scattered field by field), so it
-// keeps evaluate(); its evaluate_batch stays tested against evaluate() for a later kernel.
+// Whether the pair loop evaluates the law in lanes (dem/contact/contact_lanes.hpp) or contact by
+// contact, where it measured faster (lane_use() can override it for benchmarks). Walton–Braun's
+// first pass needs masked selects to vectorise (GCC 12 does not if-convert it for SSE2), so in
+// the generic variant its lanes measured 3 % slower than evaluate(); in AVX2 and AVX-512 they
+// measured about 30 % faster (docs/performance.md). The results are the same bits either way.
 template <class Law>
-constexpr bool kUseBatch = requires(const Law& l, const ContactBatch& b,
-                                    ContactHistory<Law, NoRolling>* h) { l.evaluate_batch(b, h, 0.0); };
+constexpr bool kHasLanes = requires { Law::lane_history; };
+template <class Law>
+bool lanes_pay(LaneIsa) {
+  return kHasLanes<Law>;
+}
 template <>
-constexpr bool kUseBatch<WaltonBraun> = false;
+bool lanes_pay<WaltonBraun>(LaneIsa isa) {
+  return isa != LaneIsa::generic;
+}
 
 template <class Law, class Roll>
 class KernelFor final : public ForceKernel {
@@ -310,6 +318,12 @@ class KernelFor final : public ForceKernel {
     // A local copy of the law: the compiler then knows no store in the loop changes its
     // parameters and computes their combinations (k1/k2, ...) once, not per contact.
     const Law law = law_;
+    // The lanes' variant for this CPU (dem/contact/contact_lanes.hpp), and whether to use them.
+    const LaneKernels& lk = lane_kernels();
+    bool use_lanes = false;
+    if constexpr (kHasLanes<Law>)
+      use_lanes = lane_use() == LaneUse::always ||
+                  (lane_use() == LaneUse::by_law && lanes_pay<Law>(lk.isa));
     Real max_frac = 0;
 #pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_frac)
     {
@@ -367,7 +381,7 @@ class KernelFor final : public ForceKernel {
           }
           chunk.row_end[row - row0] = static_cast<std::uint32_t>(k);
         }
-        // The contact states, then the law, pair by pair or (laws with evaluate_batch) in lanes.
+        // The contact states, then the law, pair by pair or (laws with lanes) in lanes.
         Batch& cb = chunk;
         cb.pad(k);
         for (std::size_t m = 0; m < k; ++m) {
@@ -383,8 +397,8 @@ class KernelFor final : public ForceKernel {
           cb.vx[m] = vr.x(), cb.vy[m] = vr.y(), cb.vz[m] = vr.z();
           cb.slot[m] = g2.q;
         }
-        if constexpr (kUseBatch<Law>) {
-          law.evaluate_batch(cb.view(k, mu), hist, dt);
+        if (use_lanes) {
+          if constexpr (kHasLanes<Law>) evaluate_batch(law, cb.view(k, mu), hist, dt, lk);
         } else {
           for (std::size_t m = 0; m < k; ++m) {
             ContactState c;

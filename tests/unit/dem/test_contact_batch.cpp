@@ -1,18 +1,26 @@
 // The laws' batch evaluation (evaluate_batch, the force loop's path for particle pairs) gives the
 // same forces and histories as evaluate() (the path for walls and the laws' own definition), bit
 // for bit, over histories that load, slide, unload, reverse and separate: random contacts with
-// random motions, stepped through many steps, compared value by value.
+// random motions, stepped through many steps, compared value by value. Every compiled variant of
+// the lanes the CPU supports is checked (generic x86-64, AVX2, AVX-512: contact_lanes.hpp).
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
 #include <vector>
 
-#include "dem/contact/linear_spring_dashpot.hpp"
-#include "dem/contact/walton_braun.hpp"
+#include "dem/contact/contact_lanes.hpp"
 
 namespace fz::dem {
 namespace {
+
+// The variants this CPU runs (generic always); each is tested.
+std::vector<LaneIsa> supported_isas() {
+  std::vector<LaneIsa> v;
+  for (LaneIsa isa : kLaneIsas)
+    if (lane_isa_supported(isa)) v.push_back(isa);
+  return v;
+}
 
 bool same_bits(Real a, Real b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -22,7 +30,8 @@ struct Slot {
 };
 
 template <class Law>
-void expect_batch_matches_scalar(const Law& law, std::uint32_t seed) {
+void expect_batch_matches_scalar(const Law& law, std::uint32_t seed, const LaneKernels& lanes) {
+  SCOPED_TRACE(lane_isa_name(lanes.isa));
   constexpr std::size_t n = 37;  // not a multiple of the lanes: the padded tail is exercised
   constexpr int steps = 400;
   const Real dt = 1e-5, mu = 0.29;
@@ -57,7 +66,7 @@ void expect_batch_matches_scalar(const Law& law, std::uint32_t seed) {
     ContactBatch b{n,   nx.data(), ny.data(), nz.data(), ov.data(), me.data(), vx.data(),
                    vy.data(), vz.data(), mu, slot.data(), fx.data(), fy.data(), fz.data(),
                    tx.data(), ty.data(), tz.data(), fn.data(), cap, scratch.data()};
-    law.evaluate_batch(b, hb.data(), dt);
+    evaluate_batch(law, b, hb.data(), dt, lanes);
     for (std::size_t m = 0; m < n; ++m) {
       if (!(ov[m] > 0)) {  // the force loop calls neither path for a pair that is apart
         hs[slot[m]] = {};
@@ -93,15 +102,25 @@ void expect_batch_matches_scalar(const Law& law, std::uint32_t seed) {
 TEST(ContactBatch, LinearSpringDashpotLanesEqualEvaluateBitForBit) {
   LinearSpringDashpot law;
   law.p.k = 375, law.p.k_t = 375, law.p.beta = LinearSpringDashpot::beta_from_restitution(0.5);
-  expect_batch_matches_scalar(law, 11);
+  for (LaneIsa isa : supported_isas()) expect_batch_matches_scalar(law, 11, lane_kernels(isa));
 }
 
 TEST(ContactBatch, WaltonBraunLanesEqualEvaluateBitForBit) {
   WaltonBraun law;
   law.p = {375, 1500, 375, 1. / 3};
-  expect_batch_matches_scalar(law, 12);
-  law.p.gamma = 0.5;  // the std::pow path
-  expect_batch_matches_scalar(law, 13);
+  for (LaneIsa isa : supported_isas()) {
+    law.p.gamma = 1. / 3;
+    expect_batch_matches_scalar(law, 12, lane_kernels(isa));
+    law.p.gamma = 0.5;  // the std::pow path
+    expect_batch_matches_scalar(law, 13, lane_kernels(isa));
+  }
+}
+
+// The force loop runs the widest variant this CPU supports: on a CPU with AVX-512 a generic build
+// still evaluates 8 contacts per instruction.
+TEST(ContactBatch, ForceLoopUsesTheWidestVariantTheCpuSupports) {
+  EXPECT_EQ(lane_kernels().isa, supported_isas().back());
+  EXPECT_EQ(lane_kernels(LaneIsa::generic).isa, LaneIsa::generic);
 }
 
 }  // namespace
