@@ -50,6 +50,80 @@ void settle(dem::System& sys, const ExtruderScene& ex, double settle_time, Summa
   sys.restore_state(st);
 }
 
+// The lattice fill with rigid clumps (dem/sources/lattice_fill.hpp): the clump lattice's own
+// best spacing, random orientations; packing is the clumps' union volume over the channel's.
+Summary fill_with_clumps(const Case& c, const CaseConfig& k, dem::System& sys, ExtruderScene& ex,
+                         const dem::ChannelRegion& ch, dem::Random& rng,
+                         std::chrono::steady_clock::time_point t0) {
+  const ParticlesConfig& particles = k.particles.value();
+  const double d = particles.diameter, spread = particles.diameter_spread;
+  const dem::ClumpShape& shape = *k.pellet.clump;
+  dem::ClumpLatticeRequest req;
+  req.channel = ch;
+  req.shape = &shape;
+  req.diameter = d;
+  req.spread = spread;
+  const dem::ClumpLatticePlan plan = dem::plan_clump_lattice(sys, req, rng);
+  const double volume = dem::channel_volume(sys, ch);
+  const double v_mean = std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
+  const double dense_packing = plan.solid_volume / volume;
+  const FillConfig& fill = k.fill.value();
+  std::uint64_t count = 0;
+  std::string key;
+  if (fill.degree_of_fill) {
+    key = "fill.degree_of_fill";
+    count = static_cast<std::uint64_t>(
+        std::llround(*fill.degree_of_fill * static_cast<double>(plan.size())));
+  } else if (fill.packing_fraction) {
+    key = "fill.packing_fraction";
+    count = static_cast<std::uint64_t>(std::llround(*fill.packing_fraction * volume / v_mean));
+  } else {
+    key = "particles.count";
+    count = particles.count.value();
+  }
+  if (count > plan.size() || count == 0)
+    throw InputError({fmt::format(
+        "{}: {} asks {} clumps, but the channel's clump lattice holds {} (packing fraction "
+        "{:.4f} of the channel's {:.6g} m^3); ask between 1 and that",
+        c.where(key), key, count, plan.size(), dense_packing, volume)});
+  const std::uint64_t n =
+      dem::fill_channel_clumps(sys, plan, shape, count, particles.density, particles.velocity);
+  Summary s;
+  s.set("method", std::string("lattice"));
+  s.set("target", key);
+  s.set("pellets", n);
+  s.set("channel_volume_m3", volume);
+  s.set("dense_sites", static_cast<std::uint64_t>(plan.size()));
+  s.set("dense_packing_fraction", dense_packing);
+  s.set("clump_lattice_spacing_m", plan.spacing);
+  s.set("clump_lattice_spacing_fraction", plan.spacing_fraction);
+  double solid = 0, members = 0;  // the clumps' union volumes (mass / density), the members' sum
+  for (double m : sys.clumps().mass) solid += m / particles.density;
+  for (double r : sys.particles().radius) members += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  // The channel observers count member spheres: their packing over this is the pellets'.
+  s.set("member_volume_over_union", members / solid);
+  const double packing = solid / volume;
+  s.set("packing_fraction", packing);
+  s.set("degree_of_fill", static_cast<double>(n) / static_cast<double>(plan.size()));
+  settle(sys, ex, fill.settle_time, s);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.set("wall_seconds", wall);
+  fmt::print(
+      "feedzone: channel filled on the clump lattice: {} clumps, packing fraction {:.4f} of the "
+      "channel, degree of fill {:.4f} of its densest {:.4f} ({} clumps, spacing {:.3f} of the "
+      "bounding diameter); settled {:.4g} s; {:.1f} s\n",
+      n, packing, static_cast<double>(n) / static_cast<double>(plan.size()), dense_packing,
+      plan.size(), plan.spacing_fraction, fill.settle_time, wall);
+  s.set("about",
+        "lattice fill of rigid clumps: an FCC lattice spaced at the fraction of the clump's "
+        "bounding-sphere diameter (0.8 to 1.0) that places the most clumps, each at the first "
+        "of 300 uniformly random orientations with every member clear of the walls and of the "
+        "clumps before it, lowest sites first, settled with the screw at rest before t = 0; "
+        "packing_fraction = the clumps' union volume / channel volume, degree_of_fill = clumps "
+        "/ dense_sites (the most clumps the lattice placed)");
+  return s;
+}
+
 }  // namespace
 
 Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
@@ -98,6 +172,7 @@ Summary fill_screw_channel(const Case& c, dem::System& sys, ExtruderScene& ex,
   }
 
   const double dmax = d * (1 + spread);
+  if (k.pellet.clump) return fill_with_clumps(c, k, sys, ex, ch, rng, t0);
   const dem::DensePacking dense = dem::dense_channel_packing(sys, ch, dmax);
   std::uint64_t count = 0;
   std::string key;

@@ -43,15 +43,21 @@ void check_pellet(const Case& c, std::vector<std::string>& errors) {
   } catch (const std::invalid_argument& e) {
     errors.push_back(fmt::format("{}: {}: {}", c.where(key), key, e.what()));
   }
-  if (c.declared("screw") && !c.declared("hopper"))
+  const bool lattice = c.declared("fill") && c.text("fill.method") == "lattice";
+  if (c.declared("screw") && !c.declared("hopper") && !lattice)
     errors.push_back(fmt::format("{}: pellet.shape = \"clump\" in a screw needs a [hopper] to "
-                                 "feed it (a channel fill places spheres)",
+                                 "feed it or fill.method = \"lattice\" (the random channel fill "
+                                 "places spheres)",
                                  c.where("pellet.shape")));
-  for (const char* s : {"fill", "initial"})
-    if (c.declared(s))
-      errors.push_back(fmt::format(
-          "{}: pellet.shape = \"clump\" is placed by [insert] or [feed] only; [{}] places spheres",
-          c.where("pellet.shape"), s));
+  if (c.declared("fill") && !lattice)
+    errors.push_back(fmt::format("{}: pellet.shape = \"clump\" fills a channel with "
+                                 "fill.method = \"lattice\" only; the random fill places spheres",
+                                 c.where("pellet.shape")));
+  if (c.declared("initial"))
+    errors.push_back(fmt::format(
+        "{}: pellet.shape = \"clump\" is placed by [insert], [feed] or a lattice [fill]; "
+        "[initial] places spheres",
+        c.where("pellet.shape")));
 }
 
 }  // namespace
