@@ -165,6 +165,8 @@ struct InsertConfig {
   fz::dem::Vec3 center;      // cylinder base centre [m]
   double radius = 0, height = 0;  // cylinder [m]
   std::uint64_t max_attempts = 0;
+  std::optional<double> mass_rate;  // [kg/h]: a steady pour (dem/sources/rate_pour.hpp); absent: all at t = 0
+  std::uint64_t interval_steps = 0;  // between the pour's batches
 };
 InsertConfig read_insert(const Case& c);
 

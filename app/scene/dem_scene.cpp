@@ -167,7 +167,7 @@ void check_dem_case(const Case& c) {
           std::floor(have / kBytesPerPellet))});
   }
 
-  if (!extruder && k.insert) (void)insert_fraction(c);
+  if (!extruder && k.insert && !k.insert->mass_rate) (void)insert_fraction(c);
 }
 
 DemScene build_dem_scene(const Case& c) {
@@ -217,6 +217,24 @@ DemScene build_dem_scene(const Case& c) {
   req.velocity = particles.velocity;
   req.max_attempts = k.insert->max_attempts;
   if (k.pellet.clump) req.clump = &*k.pellet.clump;  // [pellet]: rigid clumps
+  if (k.insert->mass_rate) {  // a steady pour: batches from t = 0 (dem/sources/rate_pour.hpp)
+    dem::RatePourParams pp;
+    pp.batch = req;
+    if (k.pellet.clump) {  // the pour keeps its own copy of the shape
+      scene.pour_shape = std::make_shared<dem::ClumpShape>(*k.pellet.clump);
+      pp.batch.clump = scene.pour_shape.get();
+    }
+    pp.total = req.count;
+    pp.interval_steps = k.insert->interval_steps;
+    pp.seed = run.seed;
+    // Mean pellet mass of the uniform diameter distribution, rho pi/6 d^3 (1 + s^2) (a clump
+    // has its sphere's volume).
+    const double d = particles.diameter, sp = particles.diameter_spread;
+    const double m = particles.density * std::numbers::pi / 6 * d * d * d * (1 + sp * sp);
+    pp.pellets_per_second = *k.insert->mass_rate / 3600 / m;
+    scene.pour = std::make_shared<dem::RatePour>(pp);
+    return scene;
+  }
   const double fraction = insert_fraction(c);
   dem::Random rng(run.seed);
   const auto placed = dem::insert_random(scene.system, req, rng);
@@ -233,14 +251,19 @@ void advance(DemScene& scene, std::uint64_t n) {
   Measurements* m = scene.measurements.get();
   if (scene.extruder) {
     scene.extruder->advance(scene.system, n, m);
-  } else if (m) {
-    for (std::uint64_t k = 0; k < n; ++k) {
-      m->before_step(scene.system, 0.0);
-      scene.system.step();
-      m->after_step(scene.system, nullptr, 0.0);
-    }
   } else {
-    scene.system.run(n);
+    auto run = [&](std::uint64_t steps) {
+      if (!m) return scene.system.run(steps);
+      for (std::uint64_t k = 0; k < steps; ++k) {
+        m->before_step(scene.system, 0.0);
+        scene.system.step();
+        m->after_step(scene.system, nullptr, 0.0);
+      }
+    };
+    if (scene.pour)
+      scene.pour->advance(scene.system, n, run);
+    else
+      run(n);
   }
 }
 

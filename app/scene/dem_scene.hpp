@@ -9,6 +9,7 @@
 
 #include "app/config/case.hpp"
 #include "dem/engine/system.hpp"
+#include "dem/sources/rate_pour.hpp"
 
 namespace fz::coupling {
 
@@ -29,6 +30,8 @@ struct DemScene {
   std::string law;
   std::shared_ptr<ExtruderScene> extruder{};  // a case with [screw]: its walls, feed, speed
   std::shared_ptr<Measurements> measurements{};  // the run's observers (set by run_case)
+  std::shared_ptr<dem::RatePour> pour{};  // insert.mass_rate: the steady pour (a funnel)
+  std::shared_ptr<dem::ClumpShape> pour_shape{};  // the pour's clump shape, if any
 };
 
 // The case's contact law ([contact]).

@@ -46,6 +46,17 @@ SectionSpec insert_section() {
               {"insert.max_attempts", ValueType::Integer, "", std::int64_t{1000},
                Range::at_least(1),
                "Random placement attempts per particle before insertion fails."},
+              {.key = "insert.mass_rate",
+               .type = ValueType::Real,
+               .unit = "kg/h",
+               .range = Range::above(0),
+               .doc = "A steady pour, as from a funnel: particles.count pellets inserted in the "
+                      "region at this rate, in batches (absent: all at t = 0). The heap it "
+                      "builds on a floor reports its angle of repose (`heap` in summary.json).",
+               .optional = true},
+              {"insert.interval_steps", ValueType::Integer, "", std::int64_t{200},
+               Range::at_least(1),
+               "Steps between the batches of a steady pour (insert.mass_rate)."},
           },
       .checks = {check_box, check_pellet_source},
   };
@@ -64,6 +75,10 @@ InsertConfig read_insert(const Case& c) {
     r.height = c.real("insert.height");
   }
   r.max_attempts = static_cast<std::uint64_t>(c.integer("insert.max_attempts"));
+  if (c.has("insert.mass_rate")) {
+    r.mass_rate = c.real("insert.mass_rate");
+    r.interval_steps = static_cast<std::uint64_t>(c.integer("insert.interval_steps"));
+  }
   return r;
 }
 
