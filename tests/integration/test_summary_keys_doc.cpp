@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -199,6 +200,27 @@ TEST(SummaryKeysDoc, EveryKeyOfEveryRunTypeIsDocumentedAndEveryDocumentedKeyIsWr
   const json w = run_in_process(tmp, "wall", wall);
   ASSERT_EQ(w["back_pressure"]["boundary"], "wall");
   runs.emplace_back("wall", take(w, "wall"));
+  // The same channel filled with rigid clumps on their own lattice (initial_fill.clump_*).
+  const auto clumps = tmp.write(
+      "clumps.toml", "[pellet]\nshape = \"clump\"\npreset = \"cylinder\"\nspheres = 2\n"
+                     "aspect = 1.6\n" + test::slurp(wall));
+  const json cj = run_in_process(tmp, "clumps", clumps,
+                                 {"run.duration=0.002", "fill.degree_of_fill=0.2",
+                                  "fill.settle_time=0.002"});
+  {  // the packing is the clumps' solid: each has the volume of its 3 mm sphere
+    const json& f = cj["initial_fill"];
+    const double n = f["pellets"].get<double>(), d = 0.003;
+    EXPECT_NEAR(f["packing_fraction"].get<double>(),
+                n * std::numbers::pi / 6 * d * d * d / f["channel_volume_m3"].get<double>(), 1e-9);
+    EXPECT_NEAR(f["degree_of_fill"].get<double>(), 0.2, 0.5 / f["dense_sites"].get<double>());
+    EXPECT_GT(f["member_volume_over_union"].get<double>(), 1.0);  // the members overlap
+  }
+  runs.emplace_back("clumps", take(cj, "clumps"));
+  // A heap poured from a funnel (the heap keys): 300 pellets in 0.05 s, 0.15 s in all.
+  runs.emplace_back("repose", take(run_in_process(tmp, "repose", kSource / "cases" / "repose.toml",
+                                                  {"particles.count=300", "run.duration=0.15",
+                                                   "insert.mass_rate=300"}),
+                                   "repose"));
   // A run started from that run's final state (started_from).
   {
     const Case c = Case::load(wall, {"run.duration=0.004"});

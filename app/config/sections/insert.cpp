@@ -58,7 +58,7 @@ SectionSpec insert_section() {
                Range::at_least(1),
                "Steps between the batches of a steady pour (insert.mass_rate)."},
           },
-      .checks = {check_box, check_pellet_source},
+      .checks = {check_box, check_pellet_source, check_clump_placement},
   };
 }
 

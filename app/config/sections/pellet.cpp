@@ -6,6 +6,7 @@
 #include "app/config/case.hpp"
 #include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
+#include "app/config/sections/pellet_source.hpp"
 
 namespace fz::coupling {
 
@@ -43,6 +44,14 @@ void check_pellet(const Case& c, std::vector<std::string>& errors) {
   } catch (const std::invalid_argument& e) {
     errors.push_back(fmt::format("{}: {}: {}", c.where(key), key, e.what()));
   }
+}
+
+}  // namespace
+
+// Run by the sections read last, as check_pellet_source is ([pellet] is read before [initial],
+// [fill], [hopper] and [screw], so its own check cannot see them).
+void check_clump_placement(const Case& c, std::vector<std::string>& errors) {
+  if (!c.declared("pellet") || c.text("pellet.shape") != "clump") return;
   const bool lattice = c.declared("fill") && c.text("fill.method") == "lattice";
   if (c.declared("screw") && !c.declared("hopper") && !lattice)
     errors.push_back(fmt::format("{}: pellet.shape = \"clump\" in a screw needs a [hopper] to "
@@ -59,8 +68,6 @@ void check_pellet(const Case& c, std::vector<std::string>& errors) {
         "[initial] places spheres",
         c.where("pellet.shape")));
 }
-
-}  // namespace
 
 SectionSpec pellet_section() {
   const Condition clump{"shape", {"clump"}};

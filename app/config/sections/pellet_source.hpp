@@ -12,5 +12,8 @@ namespace fz::coupling {
 
 // Appends "file:line:col: ..." messages to errors.
 void check_pellet_source(const Case& c, std::vector<std::string>& errors);
+// Clump pellets ([pellet] shape = "clump") come from [insert], [feed] or the lattice [fill]; the
+// random fill and [initial] place spheres (pellet.cpp).
+void check_clump_placement(const Case& c, std::vector<std::string>& errors);
 
 }  // namespace fz::coupling

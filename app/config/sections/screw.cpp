@@ -205,7 +205,7 @@ SectionSpec screw_section() {
                "A pellet has escaped when its centre is inside a wall by more than this fraction "
                "of its radius."},
           },
-      .checks = {check_screw, check_pellet_source},
+      .checks = {check_screw, check_pellet_source, check_clump_placement},
   };
 }
 

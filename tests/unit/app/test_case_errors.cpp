@@ -208,5 +208,22 @@ TEST(CaseErrors, BadOverrides) {
   check({"run.duration"}, {"section.key=value"});
 }
 
+TEST(CaseErrors, ClumpsFillAChannelOnTheLatticeOnly) {
+  // The full channel of the seed's screw with clump pellets: the lattice fill places them; the
+  // random fill places spheres, so that case is refused naming pellet.shape's line.
+  const std::string seed = test::slurp(FZ_SOURCE_DIR "/cases/seed/periodic-section.toml");
+  const std::string clump = "[pellet]\nshape = \"clump\"\npreset = \"lentil\"\n" + seed;
+  TempDir tmp;
+  EXPECT_NO_THROW((void)Case::load(tmp.write("ok.toml", clump)));
+  std::string random = clump;
+  auto swap = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(random.find(from), std::string::npos) << from;
+    random.replace(random.find(from), from.size(), to);
+  };
+  swap("method = \"lattice\"\ndegree_of_fill = 1.0\nsettle_time = 0.05", "method = \"random\"");
+  swap("[particles]\n", "[particles]\ncount = 100\n");
+  expect_error(random, 2, {"pellet.shape", "fill.method = \"lattice\" only"});
+}
+
 }  // namespace
 }  // namespace fz::coupling
