@@ -71,6 +71,12 @@ DryRun plan_run(const Case& c, const DemScene& scene) {
                           ? fmt::format("the feed ({} mode) over run.duration", mode)
                           : "what channel and hopper hold when full (packing 0.6)";
   }
+  if (scene.pour) {  // the steady pour (insert.mass_rate): floor(rate t) up to the count
+    const auto& pour = *scene.pour;
+    const std::uint64_t members = pour.params().batch.clump ? pour.params().batch.clump->size() : 1;
+    r.pellets_expected = members * pour.due(run.duration);
+    r.pellets_basis = "the steady pour (insert.mass_rate) over run.duration";
+  }
   r.particle_steps = static_cast<double>(r.pellets_expected) * static_cast<double>(r.steps);
   r.rate = k.contact.value().law == "linear" ? kRateLinear : kRateWaltonBraun;
   r.wall_seconds = r.particle_steps / r.rate;
