@@ -6,6 +6,7 @@
 #include "app/config/case.hpp"
 #include "app/config/case_config.hpp"
 #include "app/config/schema.hpp"
+#include "app/config/sections/pellet_source.hpp"
 
 namespace fz::coupling {
 
@@ -43,18 +44,30 @@ void check_pellet(const Case& c, std::vector<std::string>& errors) {
   } catch (const std::invalid_argument& e) {
     errors.push_back(fmt::format("{}: {}: {}", c.where(key), key, e.what()));
   }
-  if (c.declared("screw") && !c.declared("hopper"))
-    errors.push_back(fmt::format("{}: pellet.shape = \"clump\" in a screw needs a [hopper] to "
-                                 "feed it (a channel fill places spheres)",
-                                 c.where("pellet.shape")));
-  for (const char* s : {"fill", "initial"})
-    if (c.declared(s))
-      errors.push_back(fmt::format(
-          "{}: pellet.shape = \"clump\" is placed by [insert] or [feed] only; [{}] places spheres",
-          c.where("pellet.shape"), s));
 }
 
 }  // namespace
+
+// Run by the sections read last, as check_pellet_source is ([pellet] is read before [initial],
+// [fill], [hopper] and [screw], so its own check cannot see them).
+void check_clump_placement(const Case& c, std::vector<std::string>& errors) {
+  if (!c.declared("pellet") || c.text("pellet.shape") != "clump") return;
+  const bool lattice = c.declared("fill") && c.text("fill.method") == "lattice";
+  if (c.declared("screw") && !c.declared("hopper") && !lattice)
+    errors.push_back(fmt::format("{}: pellet.shape = \"clump\" in a screw needs a [hopper] to "
+                                 "feed it or fill.method = \"lattice\" (the random channel fill "
+                                 "places spheres)",
+                                 c.where("pellet.shape")));
+  if (c.declared("fill") && !lattice)
+    errors.push_back(fmt::format("{}: pellet.shape = \"clump\" fills a channel with "
+                                 "fill.method = \"lattice\" only; the random fill places spheres",
+                                 c.where("pellet.shape")));
+  if (c.declared("initial"))
+    errors.push_back(fmt::format(
+        "{}: pellet.shape = \"clump\" is placed by [insert], [feed] or a lattice [fill]; "
+        "[initial] places spheres",
+        c.where("pellet.shape")));
+}
 
 SectionSpec pellet_section() {
   const Condition clump{"shape", {"clump"}};
