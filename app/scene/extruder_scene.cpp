@@ -156,7 +156,7 @@ void build_extruder(const Case& c, DemScene& scene) {
   ex->rpm_now = ex->speed.at(0);
   for (auto k : ex->screw_walls) sys.walls_mut()[k].motion.omega = screw_omega(ex->rpm_now);
 
-  // Pellets: fed through the hopper, or placed in the channel now.
+  // Pellets: fed through the hopper, placed in the channel now, or both.
   const double d = particles.diameter, spread = particles.diameter_spread;
   const double rho = particles.density;
   const std::uint64_t seed = k.run.value().seed;
@@ -181,7 +181,11 @@ void build_extruder(const Case& c, DemScene& scene) {
     ex->feed.emplace(f, seed);
     ex->feed_interval = feed.interval_steps;
     ex->mean_pellet_mass = ex->feed->mean_mass();
-  } else if (!k.initial) {  // an [initial] file: build_dem_scene adds it
+  }
+  // The channel placed now: a screw without a hopper, or a fed section whose channel starts
+  // full ([fill] with [hopper]: the lattice fills the annulus, the feed tops the throat up).
+  // An [initial] file instead: build_dem_scene adds it.
+  if ((!hopper && !k.initial) || (hopper && k.fill)) {
     dem::ChannelRegion ch;
     ch.x0 = 0;
     ch.x1 = len;
@@ -190,7 +194,8 @@ void build_extruder(const Case& c, DemScene& scene) {
     ch.periodic = ex->periodic;
     ex->initial_fill = fill_screw_channel(c, sys, *ex, ch);
     ex->has_initial_fill = true;
-    ex->mean_pellet_mass = rho * std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
+    if (!hopper)
+      ex->mean_pellet_mass = rho * std::numbers::pi / 6 * d * d * d * (1 + spread * spread);
   }
 
   // The back pressure at the open discharge: only a case that declares it pays for it (one force

@@ -1,7 +1,9 @@
-// [fill]: how a screw channel without a hopper (a periodic section, a closed screw) is filled at
-// the start: at random without overlap (particles.count, up to about 0.24 of the channel), or on a
-// lattice clipped to the channel, to a degree of fill of its dense packing, a packing fraction or
-// a count, then settled under gravity with the screw at rest (dem/sources/channel_packing.hpp).
+// [fill]: how a screw channel is filled at the start: at random without overlap (particles.count,
+// up to about 0.24 of the channel), or on a lattice clipped to the channel, to a degree of fill of
+// its dense packing, a packing fraction or a count, then settled under gravity with the screw at
+// rest (dem/sources/channel_packing.hpp). With a [hopper] (a fed section) only the lattice, to a
+// degree of fill or a packing fraction: the channel starts full and the hopper feeds on top of it
+// (particles.count is then the feed's total).
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -20,11 +22,33 @@ void check_pellet_source(const Case& c, std::vector<std::string>& errors) {
   if (c.has("fill.degree_of_fill")) stated.push_back("fill.degree_of_fill");
   if (c.has("fill.packing_fraction")) stated.push_back("fill.packing_fraction");
   if (initial) stated.push_back("[initial]");
-  if (c.declared("fill") && !(screw && !hopper))
-    errors.push_back(fmt::format(
-        "{}: [fill] fills a screw channel without a hopper ([screw] with [periodic] or a closed "
-        "[discharge]); this case {}",
-        c.where("fill"), screw ? "has a [hopper]" : "has no [screw]"));
+  if (c.declared("fill") && !screw)
+    errors.push_back(fmt::format("{}: [fill] fills a screw channel; this case has no [screw]",
+                                 c.where("fill")));
+  // A fed section: the lattice fills the channel at the start and the hopper feeds on top of it;
+  // particles.count is then the feed's total, so the fill states its own target.
+  if (c.declared("fill") && screw && hopper) {
+    if (c.text("fill.method") != "lattice")
+      errors.push_back(fmt::format(
+          "{}: fill.method = \"{}\" with a [hopper]: a fed channel is filled on the lattice "
+          "(fill.method = \"lattice\" with fill.degree_of_fill or fill.packing_fraction); "
+          "particles.count is the hopper feed's total",
+          c.where("fill.method"), c.text("fill.method")));
+    else if (stated.empty())
+      errors.push_back(fmt::format(
+          "{}: [fill] with a [hopper] needs fill.degree_of_fill (0 < f <= 1) or "
+          "fill.packing_fraction (0 < phi <= 0.74): particles.count is the hopper feed's total, "
+          "not the fill's",
+          c.where("fill")));
+    if (c.declared("prefill"))
+      errors.push_back(fmt::format(
+          "{}: [fill] and [prefill] (at {}) both make the starting bed (the pre-fill feeds "
+          "particles.count pellets into an empty screw): keep one",
+          c.where("fill"), c.where("prefill")));
+    if (stated.size() > 1)
+      errors.push_back(fmt::format("{}: {} both state the fill's target: give one",
+                                   c.where(stated[0]), fmt::format("{}", fmt::join(stated, ", "))));
+  }
   if (c.declared("fill") && initial)
     errors.push_back(
         fmt::format("{}: [fill] and [initial] (at {}) both place the initial "
@@ -59,14 +83,17 @@ SectionSpec fill_section() {
       .name = "fill",
       .optional = true,
       .doc =
-          "The initial fill of a screw channel without a hopper (a [periodic] section or a "
-          "closed screw). method = \"random\" places particles.count pellets at random without "
+          "The initial fill of a screw channel. method = \"random\" places particles.count pellets at random without "
           "overlap (it stops near 0.24 of the seed's channel); \"lattice\" places them on a "
           "face-centred cubic lattice of touching pellets clipped to the channel, lowest sites "
           "first, then "
           "settles them under gravity with the screw at rest before t = 0. The lattice's "
           "target is fill.degree_of_fill, fill.packing_fraction or particles.count (one of "
-          "them). The summary reports the packing reached and the time the fill took.",
+          "them). With a [hopper] (a fed section: the channel starts full, the hopper feeds on top of it, "
+          "e.g. feed.mode = \"level\" keeps the throat flooded) only the lattice, to "
+          "fill.degree_of_fill or fill.packing_fraction (particles.count is the feed's total); "
+          "the lattice fills the channel (the annulus between root and barrel), not the throat. "
+          "The summary reports the packing reached and the time the fill took.",
       .keys =
           {
               {"fill.method", ValueType::String, "-", std::string("random"),
