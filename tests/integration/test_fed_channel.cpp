@@ -1,13 +1,12 @@
 // A fed section ([fill] with [hopper], cases/seed/fed-section.toml's set-up): the lattice fills
 // the channel at the start, the level feed keeps the throat full on top of it, and particles.count
-// is the feed's total, not the fill's. On one and a half leads of the seed's channel (4 mm pellets, a small
-// throat) with the screw at rest for 0.3 s and then turning, past the plate: the run starts with
-// the lattice's count (round(0.9 x the dense packing's sites)); at rest the feed floods the throat
-// and all but stops (nothing leaves, so once the throat is full it only tops up what the bed's
-// settling frees, and what it fed lies between a loose and the densest packing of the space it
-// had); once the screw
-// turns the feed adds again, many times faster; and every pellet is accounted for: lattice + fed = in the domain +
-// through the plate.
+// is the feed's total, not the fill's. On one and a half leads of the seed's channel (4 mm
+// pellets, a small throat) with the screw at rest for 0.3 s and then turning, past the plate: the
+// run starts with the lattice's count (round(0.9 x the dense packing's sites)); at rest the feed
+// floods the throat and all but stops (nothing leaves, so once the throat is full it only tops up
+// what the bed's settling frees, and what it fed lies between a loose and the densest packing of
+// the space it had); once the screw turns the feed adds again, many times faster; and every pellet
+// is accounted for: lattice + fed = in the domain + through the plate. About 2e7 particle-steps.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,7 +101,8 @@ std::vector<double> column(const fs::path& csv, const std::string& name) {
 TEST(FedChannel, StartsWithTheLatticeFloodsTheThroatAndAccountsForEveryPellet) {
   TempDir tmp;
   tmp.write("fed.toml", kFed);
-  const auto r = test::run_feedzone(tmp, "run fed.toml --out a --threads 1 --set output.plots=false");
+  const auto r =
+      test::run_feedzone(tmp, "run fed.toml --out a --threads 1 --set output.plots=false");
   ASSERT_EQ(r.code, 0) << r.err;
   const json s = json::parse(test::slurp(tmp.path() / "a" / "summary.json"));
   const auto& fill = s["initial_fill"];

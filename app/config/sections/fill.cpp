@@ -83,17 +83,17 @@ SectionSpec fill_section() {
       .name = "fill",
       .optional = true,
       .doc =
-          "The initial fill of a screw channel. method = \"random\" places particles.count pellets at random without "
-          "overlap (it stops near 0.24 of the seed's channel); \"lattice\" places them on a "
-          "face-centred cubic lattice of touching pellets clipped to the channel, lowest sites "
-          "first, then "
-          "settles them under gravity with the screw at rest before t = 0. The lattice's "
-          "target is fill.degree_of_fill, fill.packing_fraction or particles.count (one of "
-          "them). With a [hopper] (a fed section: the channel starts full, the hopper feeds on top of it, "
-          "e.g. feed.mode = \"level\" keeps the throat flooded) only the lattice, to "
-          "fill.degree_of_fill or fill.packing_fraction (particles.count is the feed's total); "
-          "the lattice fills the channel (the annulus between root and barrel), not the throat. "
-          "The summary reports the packing reached and the time the fill took.",
+          "The initial fill of a screw channel. method = \"random\" places particles.count "
+          "pellets at random without overlap (it stops near 0.24 of the seed's channel); "
+          "\"lattice\" places them on a face-centred cubic lattice of touching pellets clipped "
+          "to the channel, lowest sites first, then settles them under gravity with the screw "
+          "at rest before t = 0. The lattice's target is fill.degree_of_fill, "
+          "fill.packing_fraction or particles.count (one of them). With a [hopper] (a fed "
+          "section: the channel starts full, the hopper feeds on top of it, e.g. feed.mode = "
+          "\"level\" keeps the throat flooded) only the lattice, to fill.degree_of_fill or "
+          "fill.packing_fraction (particles.count is the feed's total); the lattice fills the "
+          "channel (the annulus between root and barrel), not the throat. The summary reports "
+          "the packing reached and the time the fill took.",
       .keys =
           {
               {"fill.method", ValueType::String, "-", std::string("random"),
