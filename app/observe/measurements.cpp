@@ -715,6 +715,27 @@ constexpr std::pair<const char*, double TransitionWindows::WindowState::*> kWind
     {"turns_last", &TransitionWindows::WindowState::turns_last},
 };
 
+// A saved observer array or scalar by name, for both checkpoint formats: an InputError naming the
+// checkpoint and the field when it is missing.
+const std::vector<double>& saved_array(const CheckpointMeta& m, const std::filesystem::path& file,
+                                       const std::string& k) {
+  const auto it = m.arrays.find(k);
+  if (it == m.arrays.end())
+    throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
+                                  "older feedzone?)",
+                                  file.string(), k)});
+  return it->second;
+}
+
+template <class Map>
+typename Map::mapped_type saved_value(const Map& map, const std::filesystem::path& file,
+                                      const std::string& k) {
+  const auto it = map.find(k);
+  if (it == map.end())
+    throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
+  return it->second;
+}
+
 }  // namespace
 
 // The observers' scalar state under its checkpoint names (unit in the name), reals then counts.
@@ -775,25 +796,10 @@ void Measurements::save(CheckpointMeta& m) const {
 
 void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path& file) {
   auto array = [&](const std::string& k) -> const std::vector<double>& {
-    const auto it = m.arrays.find(k);
-    if (it == m.arrays.end())
-      throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
-                                    "older feedzone?)",
-                                    file.string(), k)});
-    return it->second;
+    return saved_array(m, file, k);
   };
-  auto real = [&](const std::string& k) {
-    const auto it = m.reals.find(k);
-    if (it == m.reals.end())
-      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
-    return it->second;
-  };
-  auto integer = [&](const std::string& k) {
-    const auto it = m.integers.find(k);
-    if (it == m.integers.end())
-      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
-    return it->second;
-  };
+  auto real = [&](const std::string& k) { return saved_value(m.reals, file, k); };
+  auto integer = [&](const std::string& k) { return saved_value(m.integers, file, k); };
   const double own_start = window_start_;  // this run's, from its span
   if (m.reals.count("obs.flow_mass_prev_kg")) {
     each_saved_scalar(*this, [&](const char* name, auto& v) {
@@ -862,18 +868,10 @@ void Measurements::restore(const CheckpointMeta& m, const std::filesystem::path&
 void Measurements::restore_format2_scalars(const CheckpointMeta& m,
                                            const std::filesystem::path& file) {
   const auto find = [&](const char* k) -> const std::vector<double>& {
-    const auto it = m.arrays.find(k);
-    if (it == m.arrays.end())
-      throw InputError({fmt::format("{}: the checkpoint has no observer state '{}' (written by an "
-                                    "older feedzone?)",
-                                    file.string(), k)});
-    return it->second;
+    return saved_array(m, file, k);
   };
   const auto value = [&](const std::map<std::string, double>& map, const char* k) {
-    const auto it = map.find(k);
-    if (it == map.end())
-      throw InputError({fmt::format("{}: the checkpoint has no observer value '{}'", file.string(), k)});
-    return it->second;
+    return saved_value(map, file, k);
   };
   turned_ = value(m.reals, "obs.turned_rad");
   idle_ = value(m.reals, "obs.idle_s");
