@@ -65,23 +65,23 @@ def run_row(folder):
     case = open(os.path.join(folder, "case.resolved.toml")).read()
     # The plate once the bed reaches it (its push first above half the target): the mean of
     # F / F_t over the progress lines from then on; and the output through the plate over the
-    # averaged part (lattice + fed - in the domain = through the plate, between two lines).
+    # averaged part (fed - the growth in the domain = through the plate, between two lines).
     lines = progress(folder)
     reached = [k for k, l in enumerate(lines) if l[4] > 0 and l[3] >= 0.5 * l[4]]
     row["t_reach"] = lines[reached[0]][0] if reached else None
     row["force_after"] = (float(np.mean([l[3] / l[4] for l in lines[reached[0]:]]))
                           if reached else None)
     cfg = tomllib.loads(case)
-    lattice = s.get("initial_fill", {}).get("pellets")
     row["G_plate"], row["fed"] = None, None
-    if len(lines) > 1 and lattice is not None and "feed" in s:
+    if len(lines) > 1 and "feed" in s:
         t0 = cfg["output"].get("average_start_fraction", 0.5) * cfg["run"]["duration"]
         a = min(lines, key=lambda l: abs(l[0] - t0))
         b = lines[-1]
         d, rho = cfg["particles"]["diameter"], cfg["particles"]["density"]
         m = rho * math.pi / 6 * d ** 3  # one pellet (no size spread in these cases)
-        if b[0] > a[0]:  # through the plate = lattice + fed - in the domain
-            row["G_plate"] = ((lattice + b[2] - b[1]) - (lattice + a[2] - a[1])) * m / (b[0] - a[0]) * 3600
+        if b[0] > a[0]:  # through the plate = the fed less the growth in the domain (the start's
+            # pellets, lattice or pre-fill, cancel between the two lines)
+            row["G_plate"] = ((b[2] - b[1]) - (a[2] - a[1])) * m / (b[0] - a[0]) * 3600
             row["fed"] = (b[2] - a[2]) * m / (b[0] - a[0]) * 3600
     for line in case.splitlines():
         if line.strip().startswith("stiffness"):

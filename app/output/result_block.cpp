@@ -61,6 +61,15 @@ std::string result_block(const ojson& s, const std::filesystem::path& dir) {
           at(s, {"pressure_end_Pa"}) / 1e5));
     else
       lines.push_back("no transition inside the DEM's domain (summary.json coupling.transition says why)");
+    // A DEM output above the plug model's own open discharge at the DEM's bulk density: the
+    // Darnell-Mol plug cannot carry it pressurised, so its pressure falls downstream of the
+    // transition (docs/coupling.md §6.2) - a profile the reader should not take for a die's.
+    const double over = at(s, {"coupling", "plug_open_discharge", "dem_over_plug"});
+    if (std::isfinite(x) && std::isfinite(over) && over > 1.0)
+      lines.push_back(fmt::format(
+          "warning: the DEM conveys {:.3g} times the plug model's own open-discharge output, so "
+          "the plug's pressure falls downstream (docs/coupling.md §6.2)",
+          over));
   }
   lines.push_back(fmt::format("files: {} (summary.json, results.h5, time_series.csv{})",
                               dir.string(), has_output ? ", figures/" : ""));

@@ -5,8 +5,8 @@
 // results.h5 and its time series, exact); two-way stops with the iteration-limit message and its
 // history (exit 1, results written) under a tolerance no run can meet, and with unit tolerances
 // stops at the second run with the residuals as defined. Each run is a few
-// seconds on one core. Monotonicity over back pressure: test_transition_monotonicity.cpp (a
-// denser case, one revolution) and the sweep of cases/seed/feed-section.toml (docs/coupling.md).
+// seconds on one core. Monotonicity over back pressure: test_transition_monotonicity.cpp (the
+// plate on a lattice-filled two-lead case, one revolution) and the studies of docs/coupling.md §6.
 #include <gtest/gtest.h>
 
 #include <algorithm>

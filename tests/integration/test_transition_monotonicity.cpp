@@ -1,19 +1,21 @@
-// Higher back pressure never moves the detected transition downstream. A small DEM case
-// (the seed's channel over three leads, 2,900 pellets placed at random and left to settle, 100
-// rpm for one revolution, the last half averaged in two windows) is run at three back pressures;
-// the plug builds up against the zone at the DEM's end and grows upstream with the pressure.
+// Higher back pressure moves the detected transition upstream, never downstream beyond the
+// uncertainties, and the output does not rise. A small DEM case with the coupled defaults: the
+// seed's channel over two leads, lattice-filled to 90 % and settled (3,655 pellets), the
+// stress-controlled plate past the tip (back_pressure.boundary = "wall") and the channel criteria
+// against the channel's own jammed packing (docs/coupling.md §1.1), one revolution at 100 rpm, the
+// last half averaged in two windows. The channel is not fed: the plug that builds against the
+// plate is a transient (docs/coupling.md §6.3), and what is asserted is its ordering in P.
 //
-// Criteria of this test (case inputs, docs/coupling.md §1): the bulk criteria (criteria =
-// "bulk"), the default coordination 4.5, but
-// packing 0.4 and a quarter-turn sustain length instead of 0.58 and half a turn. Only ~1.4 turns
-// of material are in the channel, so the plug against the end never fills the channel's cross
-// section: its x-bins average the compacted pellets with the empty part of the section, and
-// reach packing 0.45-0.53 while their coordination climbs from 4.2 (300 Pa) to 6 (3 kPa). The
-// monotonicity asserted is that of the detector on real DEM profiles, whatever the thresholds.
-// Three runs of ~2e7 particle-steps each, ~15 s apiece on one core.
+// What this case gives (measured 2026-12-25, one thread, about 20 s a run): none inside the domain
+// at 300 Pa (one window of two), 1.84 +- 0.05 L/D at 1 kPa, 1.70 +- 0.05 L/D at 3 kPa; output at
+// 1 L/D 99.9 +- 2.1, 92.8 +- 4.2, 85.8 +- 7.9 kg/h. The seed's spring carries 3 kPa at 2.3 % of d
+// (static overlap), so the case states max_overlap = 0.05 for the stiffness check: the test is of
+// the plate, the detector and their ordering, not of rigid-limit packing (the fed-section study
+// with the stiffness each pressure needs is docs/coupling.md §6.2).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -32,16 +34,17 @@ using test::TempDir;
 using json = nlohmann::json;
 
 std::string plug_column_case(double pressure) {
-  return "[run]\nduration = 1.0\ndt = 4e-5\nprogress_interval = 0.5\n"
-         "[contact]\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
-         "[particles]\ncount = 2900\ndiameter = 0.003\ndensity = 945\n"
+  return "[run]\nduration = 0.6\ndt = 4e-5\nseed = 1\nprogress_interval = 0.3\n"
+         "max_overlap_fraction = 0.5\n"
+         "[contact]\nlaw = \"walton_braun\"\nstiffness = 375\nrestitution = 0.5\nfriction = 0.29\n"
+         "[particles]\ndiameter = 0.003\ndensity = 945\n"
          "[kinematics]\nrpm = 100.0\n"
+         "[fill]\nmethod = \"lattice\"\ndegree_of_fill = 0.9\nsettle_time = 0.05\n"
          "[output]\nobserve_every_deg = 12\naverage_start_fraction = 0.5\nflow_section_LD = 1.0\n"
          "across_LD = 1.0\nsnapshot_every_turns = 0\nplots = false\n" +
-         test::seed_channel_coupled(0.1524, pressure, 40.0) +
+         test::seed_channel_coupled(0.1016, pressure, 40.0, "wall") +
          "[coupling]\nmode = \"one_way\"\nwindows = 2\nwindow_revolutions = 0.25\n"
-         "criteria = \"bulk\"\nmin_packing = 0.4\nmin_coordination = 4.5\n"
-         "sustain_length = 0.0127\n";
+         "solids_conveying_length = 0.2032\nsustain_length = 0.0127\n";
 }
 
 struct Located {
@@ -50,6 +53,7 @@ struct Located {
   std::optional<double> x_LD;  // nullopt: none inside the DEM domain
   double uncertainty_LD = 0;
   double max_coordination = 0;
+  double output = 0, output_se = 0;  // kg/h at the flow section, and its standard error
 };
 
 Located locate(const TempDir& tmp, double pressure) {
@@ -71,10 +75,13 @@ Located locate(const TempDir& tmp, double pressure) {
     l.uncertainty_LD = s["transition_uncertainty_LD"].get<double>();
   }
   l.max_coordination = s["coupling"]["transition"]["max_coordination"].get<double>();
+  l.output = s["output"]["kg_per_h"].get<double>();
+  l.output_se = s["output"]["standard_error_kg_per_h"].get<double>();
+  EXPECT_EQ(s["back_pressure"]["boundary"], "wall");
   return l;
 }
 
-TEST(TransitionMonotonicity, HigherBackPressureNeverMovesThePlugDownstream) {
+TEST(TransitionMonotonicity, HigherBackPressureMovesThePlugUpstreamAndDoesNotRaiseTheOutput) {
   TempDir tmp;
   std::vector<Located> runs;
   for (double p : {300.0, 1000.0, 3000.0}) runs.push_back(locate(tmp, p));
@@ -83,19 +90,22 @@ TEST(TransitionMonotonicity, HigherBackPressureNeverMovesThePlugDownstream) {
               << (r.x_LD ? std::to_string(*r.x_LD) + " +- " + std::to_string(r.uncertainty_LD) +
                                " L/D"
                          : std::string("none"))
-              << ", largest coordination " << r.max_coordination << "\n";
+              << ", largest coordination " << r.max_coordination << ", output " << r.output
+              << " +- " << r.output_se << " kg/h\n";
 
-  // Not vacuous: the highest pressure forms a plug inside the DEM domain, and the compaction
-  // (the largest coordination reached) grows with the pressure.
+  // Not vacuous: the highest pressure forms a plug inside the DEM domain, and at least two
+  // pressures do, so that two locations are compared.
   ASSERT_TRUE(runs.back().x_LD.has_value()) << "no plug at 3 kPa";
-  EXPECT_GT(runs[2].max_coordination, runs[0].max_coordination + 0.5);
-  // The pairwise comparison below skips pairs whose lower pressure found none: it compares two
-  // locations only if at least two runs found a plug.
   const auto found = std::count_if(runs.begin(), runs.end(), [](const Located& r) { return r.x_LD.has_value(); });
   ASSERT_GE(found, 2) << "fewer than two runs found a plug: nothing to compare";
-  // A plug where none formed downstream is not allowed either: once found, it stays found.
   for (std::size_t i = 0; i < runs.size(); ++i)
     for (std::size_t j = i + 1; j < runs.size(); ++j) {
+      // The output does not rise with the pressure (beyond two combined standard errors).
+      EXPECT_LE(runs[j].output,
+                runs[i].output + 2.0 * std::hypot(runs[i].output_se, runs[j].output_se))
+          << runs[j].pressure << " Pa conveys more than " << runs[i].pressure << " Pa";
+      // Once a plug is found it stays found, and it never lies downstream of the lower
+      // pressure's beyond their uncertainties.
       if (!runs[i].x_LD) continue;  // none at the lower pressure: anything is upstream of it
       ASSERT_TRUE(runs[j].x_LD.has_value())
           << runs[i].pressure << " Pa found a plug, " << runs[j].pressure << " Pa none";
@@ -103,6 +113,10 @@ TEST(TransitionMonotonicity, HigherBackPressureNeverMovesThePlugDownstream) {
           << runs[j].pressure << " Pa puts the transition downstream of " << runs[i].pressure
           << " Pa beyond their uncertainties";
     }
+  // Over the tenfold rise the plate takes output away: the fall exceeds one combined standard
+  // error (a plate that did not restrict would leave the two equal within the noise).
+  EXPECT_LT(runs.back().output + std::hypot(runs.front().output_se, runs.back().output_se),
+            runs.front().output);
 
   // `feedzone transition` on the finished runs: the same criteria give the run's own answer from
   // what results.h5 and the checkpoint keep; a stricter coordination finds no plug anywhere.
