@@ -32,8 +32,8 @@ import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from validation_report import (SEED_GEOMETRY, SEED_TABLE3, SEED_TABLE4, fit,  # noqa: E402
-                               helix_offset, load_run, snapshot_packing)
+from validation_report import (SEED_TABLE3, SEED_TABLE4, draw_packing, fit,  # noqa: E402
+                               load_run, packing_states)
 
 SEED_FLOW_TIMES = (2.55, 4.95)  # s at 100 rpm: the seed's Figs 9, 14, 15
 
@@ -225,43 +225,10 @@ def main():
         P("")
         P("![coordination at the flow times](figures/validation-full/fig9_coordination_flow_times.png)")
         P("")
-        g = SEED_GEOMETRY
-        b = g["L"] / (2 * math.pi)
-        fig1, ax1 = plt.subplots(figsize=(5, 3.6))
-        fig2, ax2 = plt.subplots(figsize=(6.4, 3.6))
-        states = []
-        if a.prefill and os.path.exists(a.prefill) and at:
-            sp0, t0 = next(iter(at.values()))
-            with h5py.File(sp0, "r") as f:
-                c0 = helix_offset(f, b, g["L"])
-            turns = t0 * r5["summary"]["screw_speed_rpm"] / 60
-            shift = (turns - round(turns)) * g["L"]
-            with h5py.File(a.prefill, "r") as f:
-                states.append((0.0, f["particles/x"][:], f["particles/radius"][:], (c0 - shift) % g["L"]))
-        for want, (sp, t) in at.items():
-            with h5py.File(sp, "r") as f:
-                states.append((t, f["pellets/position"][:], f["pellets/radius"][:],
-                               helix_offset(f, b, g["L"])))
-        for t, x, rad, c in states:
-            xa, pa, xi, pc = snapshot_packing(x, rad, c, g)
-            ax1.plot(xi, pc, "-o", ms=3, label=f"t = {t:.2f} s")
-            ax2.plot(xa, pa, "-", lw=1, label=f"t = {t:.2f} s")
-            m = (xa > 2) & (xa < 6.5) & (pa > 0)
-            P(f"- Packing at t = {t:.2f} s: across the channel at 2.5 L/D {pc.min():.2f}–{pc.max():.2f} "
-              f"(core {pc[3:7].mean():.2f}, flights {pc[0]:.2f} / {pc[-1]:.2f}); along 2–6.5 L/D "
-              f"{pa[m].min():.2f}–{pa[m].max():.2f}, mean {pa[m].mean():.2f}.")
-        ax1.set_xlabel("across the channel: 0 trailing flight, 1 pushing flight")
-        ax1.set_ylabel("packing fraction at 2.5 L/D (one turn)")
-        ax1.legend(fontsize=7)
-        fig1.tight_layout()
-        fig1.savefig(os.path.join(figdir, "fig14_packing_across.png"), dpi=150)
-        ax2.set_xlabel("channel centre line [L/D]")
-        ax2.set_ylabel("packing fraction, 100 rpm")
-        ax2.legend(fontsize=7)
-        fig2.tight_layout()
-        fig2.savefig(os.path.join(figdir, "fig15_packing_along.png"), dpi=150)
-        plt.close(fig1)
-        plt.close(fig2)
+        states = packing_states(r5, a.prefill, [sp for sp, _ in at.values()])
+        for ln in draw_packing(states, os.path.join(figdir, "fig14_packing_across.png"),
+                               os.path.join(figdir, "fig15_packing_along.png")):
+            P("- Packing at " + ln + ".")
         P("")
         P("![packing across](figures/validation-full/fig14_packing_across.png)")
         P("")

@@ -123,18 +123,16 @@ def snapshot_packing(positions, radii, c, g):
     return 0.5 * (edges[1:] + edges[:-1]) / (2 * Rb), along, np.linspace(0.05, 0.95, 10), across
 
 
-def flow_time_packing(run5, prefill, figdir, P):
-    """Figs 14 and 15 at the flow times the run holds: the pre-fill (t = 0) and the snapshots."""
-    snaps = sorted(glob.glob(os.path.join(run5["folder"], "snapshots", "snapshot_*.h5")))
-    if not snaps:
-        return
+def packing_states(run5, prefill, snaps):
+    """(flow time, positions, radii, helix offset) of the pre-fill (t = 0, when given) and of the
+    snapshot files snaps, for snapshot_packing."""
     g = SEED_GEOMETRY
     b = g["L"] / (2 * math.pi)
-    with h5py.File(snaps[0], "r") as f:
-        c0, t0 = helix_offset(f, b, g["L"]), float(f.attrs["time_s"])
     start = float(run5["h5"]["time_series/time_s"][0])
     states = []
-    if prefill and os.path.exists(prefill):
+    if prefill and os.path.exists(prefill) and snaps:
+        with h5py.File(snaps[0], "r") as f:
+            c0, t0 = helix_offset(f, b, g["L"]), float(f.attrs["time_s"])
         with h5py.File(prefill, "r") as f:
             # the screw stands where the first snapshot has it, less the turns in between
             turns = (t0 - start) * run5["summary"]["screw_speed_rpm"] / 60
@@ -144,11 +142,17 @@ def flow_time_packing(run5, prefill, figdir, P):
         with h5py.File(sp, "r") as f:
             states.append((float(f.attrs["time_s"]) - start, f["pellets/position"][:],
                            f["pellets/radius"][:], helix_offset(f, b, g["L"])))
+    return states
+
+
+def draw_packing(states, across_png, along_png):
+    """Figs 14 (across the channel at 2.5 L/D) and 15 (along it) for the states; a line of
+    figures per state."""
     fig1, ax1 = plt.subplots(figsize=(5, 3.6))
     fig2, ax2 = plt.subplots(figsize=(6, 3.6))
     lines = []
     for t, x, rad, c in states:
-        xa, pa, xi, pc = snapshot_packing(x, rad, c, g)
+        xa, pa, xi, pc = snapshot_packing(x, rad, c, SEED_GEOMETRY)
         ax1.plot(xi, pc, "-o", ms=3, label=f"t = {t:.2f} s")
         ax2.plot(xa, pa, "-", lw=1, label=f"t = {t:.2f} s")
         m = (xa > 2) & (xa < 6.5) & (pa > 0)
@@ -159,14 +163,25 @@ def flow_time_packing(run5, prefill, figdir, P):
     ax1.set_ylabel("packing fraction at 2.5 L/D (one turn)")
     ax1.legend(fontsize=7)
     fig1.tight_layout()
-    fig1.savefig(os.path.join(figdir, "fig14_packing_across_flow_times.png"), dpi=150)
+    fig1.savefig(across_png, dpi=150)
     ax2.set_xlabel("channel centre line [L/D]")
     ax2.set_ylabel("packing fraction, 100 rpm")
     ax2.legend(fontsize=7)
     fig2.tight_layout()
-    fig2.savefig(os.path.join(figdir, "fig15_packing_along_flow_times.png"), dpi=150)
+    fig2.savefig(along_png, dpi=150)
     plt.close(fig1)
     plt.close(fig2)
+    return lines
+
+
+def flow_time_packing(run5, prefill, figdir, P):
+    """Figs 14 and 15 at the flow times the run holds: the pre-fill (t = 0) and the snapshots."""
+    snaps = sorted(glob.glob(os.path.join(run5["folder"], "snapshots", "snapshot_*.h5")))
+    if not snaps:
+        return
+    lines = draw_packing(packing_states(run5, prefill, snaps),
+                         os.path.join(figdir, "fig14_packing_across_flow_times.png"),
+                         os.path.join(figdir, "fig15_packing_along_flow_times.png"))
     P("At the flow times the 100 rpm run holds (the pre-fill and its snapshots; pellet centres "
       "binned, see the script): ")
     P("")
@@ -550,7 +565,7 @@ def main():
     P("")
     P('## Rolling resistance and the pour')
     P('')
-    P("Rolling resistance (`contact.rolling_friction`, `contact.wall_rolling_friction`, docs/contact-laws.md) is off in every run above (mu_r = 0: the seed's spheres roll freely). Its measured effect on `cases/pour.toml` (epsd, the same mu_r on pellets and walls): the poured bulk density falls from 549.2 kg/m³ (mu_r 0) to 546.0 (0.1) and 538.0 (0.3), -2 %; the core packing from 0.623 to 0.611 and 0.610. The table and the calibration procedure are in docs/contact-laws.md; mu_r is a pellet property to be measured with a pour or a heap, never fitted to an extruder's output. Its effect on the Table 3 output (from the pre-fill) is not measured yet; its effect on the conveying of a full channel of the same screw is measured below ("Rolling resistance, channel depth and pellet size").")
+    P("Rolling resistance (`contact.rolling_friction`, `contact.wall_rolling_friction`, docs/contact-laws.md) is off in every run above (mu_r = 0: the seed's spheres roll freely). Its measured effect on `cases/pour.toml` (epsd, the same mu_r on pellets and walls): the poured bulk density falls from 549.2 kg/m³ (mu_r 0) to 546.0 (0.1) and 538.0 (0.3), -2 %; the core packing from 0.623 to 0.611 and 0.610. The table and the calibration procedure are in docs/contact-laws.md; mu_r is a pellet property to be measured with a pour or a heap, never fitted to an extruder's output. Its effect on the Table 3 output (from the pre-fill) is not measured yet; its effect on the conveying of a full channel of the same screw is measured below (\"Rolling resistance, channel depth and pellet size\").")
     P('')
     P("## What the paper does not give: our choices")
     P("")
@@ -575,7 +590,8 @@ def main():
       "is the last 3/4 of each run). At the low speeds the window is a fraction of a revolution and "
       "the flight passing the counting section makes the mean uncertain (the spread column). Wall "
       "times above are on one core of the shared 2-core machine with a second run beside it. The "
-      "full-length runs are `scripts/seed_table3.sh PREFILL.h5` (resumable).")
+      "full-length runs are `scripts/seed_table3.sh PREFILL.h5` (resumable); those made so far, "
+      "beside these, are in docs/validation-full.md (`scripts/table3_full_report.py`).")
     P("")
     # Sections measured by other scripts (bench/periodic_screw_vs_liggghts.sh) are kept as they are.
     kept = "## feedzone against LIGGGHTS in a periodic screw"

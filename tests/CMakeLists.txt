@@ -35,3 +35,13 @@ add_test(NAME Layering.PlantedViolationsFail
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/planted -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.cmake)
 set_tests_properties(Layering.PlantedViolationsFail PROPERTIES
                      PASS_REGULAR_EXPRESSION "dem/bad_wall.hpp includes \"coupling/feed_section.hpp\".*coupling/bad_driver.cpp includes \"app/config/case.hpp\"")
+# The report and study scripts (scripts/*.py) are run by hand on long studies, not by ctest: at
+# least each must compile, so that a report is not found broken only when its study has finished.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB fz_scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*.py)
+  add_test(NAME Scripts.EveryPythonScriptCompiles
+           COMMAND ${Python3_EXECUTABLE} -c
+                   "import sys; [compile(open(f, encoding='utf-8').read(), f, 'exec') for f in sys.argv[1:]]"
+                   ${fz_scripts})
+endif()
