@@ -76,6 +76,29 @@ CouplingSetup coupling_setup(const Case& c) {
       1, std::lround(cfg.coupling.value().window_revolutions * 360.0 / every_deg));
   k.revolutions = static_cast<double>(cfg.coupling->windows) *
                   static_cast<double>(per_window) * every_deg / 360.0;
+  // Before the run, not after it: at a constant speed the averaging window, the last
+  // (1 - average_start_fraction) of run.duration, turns the screw by a known angle, so it holds at
+  // most floor(angle / observe_every_deg) + 1 observations (one at its start). Fewer than one
+  // transition window's can never give a transition; refused here, with the duration that would.
+  // A speed table, or a still screw (observed in time), is left to the check after the run.
+  if (cfg.run && cfg.kinematics && cfg.kinematics->rpm && *cfg.kinematics->rpm != 0.0) {
+    const double f = cfg.output.average_start_fraction;
+    const double rps = std::abs(*cfg.kinematics->rpm) / 60.0;
+    const double span_deg = (1.0 - f) * cfg.run->duration * rps * 360.0;
+    const long most = static_cast<long>(std::floor(span_deg / every_deg * (1 + 1e-6))) + 1;
+    if (most < per_window) {
+      const double need =
+          static_cast<double>(per_window - 1) * every_deg / 360.0 / rps / (1.0 - f);
+      throw InputError({fmt::format(
+          "{}: run.duration = {} s is too short for a transition window: after "
+          "output.average_start_fraction = {} the screw turns {:.4g} deg at {} rpm, at most {} "
+          "observation(s) every output.observe_every_deg = {} deg, and a window is "
+          "coupling.window_revolutions = {} turns ({} observations); allowed: run.duration >= "
+          "{:.4g} s, or shorter windows",
+          c.where("run.duration"), cfg.run->duration, f, span_deg, *cfg.kinematics->rpm, most,
+          every_deg, cfg.coupling->window_revolutions, per_window, need)});
+    }
+  }
   // Where to hand over when no plug forms inside the DEM: the zone's upstream face, where the
   // bed carries the back pressure by construction (with the wall: as far upstream of the flights'
   // end, zone_length, left out 4 d; the plate is past the end). Without a zone there is no such place: the

@@ -22,6 +22,7 @@
 #include "coupling/handoff/plug_handoff.hpp"
 #include "app/output/output_dir.hpp"
 #include "app/run/checkpointing.hpp"
+#include "app/run/coupled_run.hpp"
 #include "app/run/run_case.hpp"
 #include "tests/darnell_mol_reference.hpp"
 #include "tests/case_test_util.hpp"
@@ -321,17 +322,38 @@ TEST(CouplingRun, AStoppedRunWithTheBackPressureWallResumesToTheUninterruptedRes
     EXPECT_EQ(res[k], whole.summary[k]) << k;
 }
 
-// Found after the DEM run: a failed run (exit 1, its results in DIR.partial), not exit 2, which
-// means nothing was written.
-TEST(CouplingRun, TooShortARunForOneWindowFailsWithTheKeyToChange) {
+// Refused before the DEM runs (an InputError, exit 2, nothing written): at 100 rpm the last half
+// of 0.05 s turns the screw 15 degrees, at most 2 observations at 12 degrees, and a window of 2
+// turns is 60 of them. The message names the key, the file and line, and the shortest duration
+// that holds a window: 59 x 12 deg at 100 rpm = 1.18 s of window, 2.36 s of run.
+TEST(CouplingRun, TooShortARunForOneWindowIsRefusedBeforeItRunsWithTheDurationItNeeds) {
   TempDir tmp;
-  const Ran r = run(tmp, "short", small_case("mode = \"one_way\"\nwindow_revolutions = 2.0\n",
-                                             20.0, 0.05));
-  EXPECT_EQ(r.rc, 1);
-  const std::string e = r.summary["coupling"]["error"].get<std::string>();
-  EXPECT_NE(e.find("no complete transition window"), std::string::npos) << e;
-  EXPECT_NE(e.find("run.duration"), std::string::npos) << e;
-  EXPECT_TRUE(r.summary["transition_location_LD"].is_null());
+  const auto file = tmp.write("short.toml", small_case("mode = \"one_way\"\nwindow_revolutions = 2.0\n",
+                                                      20.0, 0.05));
+  RunOptions opt;
+  opt.out_dir = tmp.path() / "short";
+  opt.threads = 1;
+  opt.case_path = file.string();
+  try {
+    (void)run_case(Case::load(file), opt);
+    ADD_FAILURE() << "a run too short for one transition window ran";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("short.toml:"), std::string::npos) << m;  // the file and line of run.duration
+    EXPECT_NE(m.find("run.duration = 0.05 s is too short for a transition window"), std::string::npos) << m;
+    EXPECT_NE(m.find("turns 15 deg at 100 rpm, at most 2 observation(s)"), std::string::npos) << m;
+    EXPECT_NE(m.find("(60 observations); allowed: run.duration >= 2.36 s"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(std::filesystem::exists(opt.out_dir));
+  EXPECT_FALSE(std::filesystem::exists(staging_path(opt.out_dir)));
+  // The duration it names is enough: 2.36 s passes the check (the case is only checked here,
+  // by the same setup a run calls first).
+  const auto ok = tmp.write("long.toml", small_case("mode = \"one_way\"\nwindow_revolutions = 2.0\n",
+                                                   20.0, 2.36));
+  EXPECT_NO_THROW((void)coupling_setup(Case::load(ok)));
+  const auto under = tmp.write("under.toml", small_case("mode = \"one_way\"\nwindow_revolutions = 2.0\n",
+                                                      20.0, 2.3));
+  EXPECT_THROW((void)coupling_setup(Case::load(under)), InputError);
 }
 
 }  // namespace
