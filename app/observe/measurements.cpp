@@ -233,7 +233,12 @@ void Measurements::before_step(dem::System& sys, double turn) {
   const double dt = sys.settings().dt;
   const double idle_next = idle_ + (turn == 0 ? dt : 0.0);
   pending_ = first_ || std::floor(phase(turned_ + turn, idle_next)) > std::floor(phase(turned_, idle_));
-  if (pending_) sys.record_contacts_next_step();
+  // A snapshot's coordination comes from the contact record of its own step: ask for one when
+  // the step reaches the next snapshot's angle, or ends the run (the final snapshot), not only on
+  // observation steps (a snapshot a step after an observation read zero for every pellet).
+  const bool snapshot_next = snapshot_rad_ > 0 && turned_ + turn >= next_snapshot_rad_;
+  const bool last_step = sys.time() + 1.5 * dt >= t_end_;
+  if (pending_ || snapshot_next || last_step) sys.record_contacts_next_step();
 }
 
 void Measurements::after_step(const dem::System& sys, const ExtruderScene* ex, double turn) {
