@@ -32,8 +32,8 @@ import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from validation_report import (SEED_TABLE3, SEED_TABLE4, draw_packing, fit,  # noqa: E402
-                               load_run, packing_states)
+from validation_report import (SEED_GEOMETRY, SEED_TABLE3, SEED_TABLE4, draw_packing,  # noqa: E402
+                               fit, helix_offset, load_run, packing_states)
 
 SEED_FLOW_TIMES = (2.55, 4.95)  # s at 100 rpm: the seed's Figs 9, 14, 15
 
@@ -69,6 +69,37 @@ def drift(t, q):
     res = q - (b * t + a)
     se = math.sqrt(float(res @ res) / (len(t) - 2) / float(((t - t.mean()) ** 2).sum()))
     return float(b), se
+
+
+def geometric_coordination(x, rad, c, g):
+    """Contacts per pellet counted from the positions alone: overlapping pellets, the barrel
+    (r + a > R_b), the root (r - a < R_r) and a flight face (normal gap < a), for the snapshots
+    of runs made before snapshots carried their own step's contact record. Counts overlaps, not
+    compressive forces: a few % above the record (the check in the report)."""
+    n = len(rad)
+    order = np.argsort(x[:, 0])
+    xs, rs = x[order], rad[order]
+    reach = 2 * rs.max()
+    lo = np.searchsorted(xs[:, 0], xs[:, 0] - reach)
+    hi = np.searchsorted(xs[:, 0], xs[:, 0] + reach)
+    pairs = np.zeros(n, int)
+    for i in range(n):
+        j = np.arange(lo[i], hi[i])
+        j = j[j != i]
+        d = np.linalg.norm(xs[j] - xs[i], axis=1)
+        pairs[i] = int((d < rs[j] + rs[i]).sum())
+    z = np.empty(n, int)
+    z[order] = pairs
+    L = g["L"]
+    b = L / (2 * math.pi)
+    r = np.hypot(x[:, 1], x[:, 2])
+    th = np.arctan2(x[:, 2], x[:, 1])
+    rm = 0.5 * (g["Rb"] + g["Rr"])
+    a = g["e"] * math.sqrt(rm * rm + b * b) / rm
+    u = (x[:, 0] - b * th - c) % L  # axial distance from the flight band's centre
+    gap = np.minimum(u - a / 2, L - a / 2 - u) * r / np.sqrt(r * r + b * b)
+    z += (r + rad > g["Rb"]).astype(int) + (r - rad < g["Rr"]).astype(int) + (gap < rad).astype(int)
+    return z
 
 
 def snapshots_at(run, times):
@@ -162,13 +193,25 @@ def main():
         ax.set_xlabel("flow time from the pre-fill [s]")
         ax.set_ylabel("output at 4.5 L/D per 90° [kg/h]")
         ax.legend(fontsize=7)
-        ax.set_title("dashed: the window's mean; circles: the shortened run at its end", fontsize=8)
+        ax.set_title("dashed: the window's mean; circles: the shortened run's output at its flow time", fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(figdir, "output_vs_time.png"), dpi=150)
         plt.close(fig)
         P("![90-degree outputs against time](figures/validation-full/output_vs_time.png)")
         P("")
 
+    moved = [(k, done[k]["summary"]["output"]["kg_per_h"], short[k]) for k in sorted(done)
+             if k in short and "output" in done[k]["summary"]]
+    if moved:
+        P("What moved: " + "; ".join(
+            f"{SEED_TABLE3[k][0]} rpm {q:.1f} kg/h at {SEED_TABLE3[k][1]} s against {sh[1]:.1f} at "
+            f"{sh[0]:.2f} s ({100 * (q - sh[1]) / sh[1]:+.1f} %)" for k, q, sh in moved) + ". "
+            "Why: the 90° outputs rise over the first seconds of flow (the figure) while the channel "
+            "past the hopper fills from the pre-fill's state and the hopper's head builds; the shortened "
+            "runs averaged over that rise, the full runs' windows (the last half of the seed's flow "
+            "time) lie on the plateau. A full run is steady when its drift is within about two "
+            "standard errors of zero and its two half-windows agree within their spread.")
+        P("")
     P("## Specific output (seed Fig 8, Table 4)")
     P("")
     if xs:
@@ -207,15 +250,37 @@ def main():
             f0 = h["coordination/frequency_start"]
             ax.plot(c, f0, "k-o", ms=3, label="t = 0 (settled pre-fill)")
             P(f"- Coordination (pellets and walls), t = 0: mean {(c * f0).sum():.2f}.")
-        for want, (sp, t) in at.items():
+        g = SEED_GEOMETRY
+        snap_files = [sp for sp, _ in at.values()]
+        states = packing_states(r5, a.prefill, snap_files)
+        recorded = {}
+        for sp, t in at.values():
             with h5py.File(sp, "r") as f:
-                z = f["pellets/coordination"][:].astype(int)
-            cnt = np.bincount(z, minlength=16)[:16]
-            freq = cnt / cnt.sum()
-            ax.plot(np.arange(16), freq, "-o", ms=3, label=f"t = {t:.2f} s")
-            P(f"- Coordination at t = {t:.2f} s (snapshot; the seed's {want} s): mean {z.mean():.2f}, "
-              f"mode {int(np.argmax(cnt))}, {100 * freq[:2].sum():.0f} % of the pellets with fewer than "
-              f"two contacts, {len(z)} pellets.")
+                zr = np.rint(f["pellets/coordination"][:]).astype(int)
+            if zr.max() > 0:
+                recorded[round(t, 3)] = zr
+        for t, x, rad, c in states:
+            # the screw's channel only: the pellets of the hopper touch walls this count ignores
+            rr = np.hypot(x[:, 1], x[:, 2])
+            keep = (rr <= g["Rb"]) & (x[:, 0] > 0) & (x[:, 0] < 7 * g["L"])
+            rows = [(geometric_coordination(x, rad, c, g)[keep], "overlaps", "-o")]
+            if round(t, 3) in recorded:
+                rows.append((recorded[round(t, 3)][keep], "contact record", "--s"))
+            for z, how, style in rows:
+                cnt = np.bincount(z, minlength=16)[:16]
+                freq = cnt / cnt.sum()
+                ax.plot(np.arange(16), freq, style, ms=3, label=f"t = {t:.2f} s, {how}")
+                P(f"- t = {t:.2f} s, {how}: mean {z.mean():.2f}, mode {int(np.argmax(cnt))}, "
+                  f"{100 * freq[:2].sum():.0f} % of the pellets with fewer than two contacts "
+                  f"({len(z)} pellets in the channel).")
+        P("")
+        P("(Overlaps: pellets and walls that the pellet overlaps, counted from the positions, so that "
+          "every flow time is counted alike: the snapshots of this run near 2.55 s hold no contact "
+          "record, written a step after an observation before snapshots asked for their own step's. "
+          "Contact record: the contacts the run's force loop counted, those pushing (F_n > 0); with "
+          "Walton–Braun, an unloading contact keeps a plastic overlap at zero force, so the record "
+          "counts fewer. The seed counts contacts, not said which; its Fig 9 is to be compared in "
+          "shape and shift, not level.)")
         ax.set_xlabel("contacts per pellet (pellets and walls)")
         ax.set_ylabel("normalised frequency")
         ax.legend(fontsize=7)
