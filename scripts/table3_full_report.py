@@ -44,7 +44,11 @@ def shortened_outputs(report):
     if not report or not os.path.exists(report):
         return out
     row = re.compile(r"^\| (\d) \| (\d+) \| \d+ \| ([0-9.]+) \| [^|]* \| ([0-9.]+) \|")
-    for line in open(report):
+    text = open(report).read()
+    if "## Runs" not in text:
+        return out
+    runs = text[text.index("## Runs"):]
+    for line in runs[:runs.find("\n## ", 3)].splitlines():  # the shortened runs' table only
         m = row.match(line)
         if m:
             out[int(m.group(1))] = (float(m.group(3)), float(m.group(4)))
@@ -306,6 +310,39 @@ def main():
     with open(os.path.join(a.out, "validation-full.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print(f"wrote {os.path.join(a.out, 'validation-full.md')} and {figdir}/")
+    summarise_in(os.path.join(a.out, "validation.md"), lines)
+
+
+SECTION = "## Table 3 at the seed's own flow times"
+
+
+def summarise_in(report, lines):
+    """The full runs' table, fit and what moved, as a section of the validation report (replaced
+    when there, else added at its end: scripts/validation_report.py keeps what follows its
+    LIGGGHTS section, so the section survives a regeneration of the shortened runs)."""
+    if not os.path.exists(report):
+        return
+    text = open(report).read()
+    head = next(i for i, ln in enumerate(lines) if ln.startswith("| run | rpm"))
+    end = next(i for i in range(head, len(lines)) if not lines[i].startswith("|"))
+    runs = [ln for ln in lines[head:end] if "(not run)" not in ln]
+    fit_line = next((ln for ln in lines if ln.startswith("Full flow times,")), "")
+    moved = next((ln for ln in lines if ln.startswith("What moved:")), "")
+    body = [SECTION, "",
+            "The Table 3 runs of the section \"Runs\" are shortened; these are the seed's own flow times, from the same "
+            "pre-fill (`scripts/seed_table3.sh PREFILL.h5 RUNS`, then `scripts/table3_full_report.py "
+            "RUNS`). The 90° outputs against time, Fig 9 and Figs 14–15 at the seed's 2.55 s and 4.95 s: "
+            "docs/validation-full.md.", ""] + runs + ["", fit_line, "", moved, ""]
+    block = "\n".join(body)
+    if SECTION in text:
+        start = text.index(SECTION)
+        nxt = text.find("\n## ", start + len(SECTION))
+        text = text[:start] + block + (text[nxt + 1:] if nxt >= 0 else "")
+    else:
+        text = text.rstrip("\n") + "\n\n" + block
+    with open(report, "w") as f:
+        f.write(text.rstrip("\n") + "\n")
+    print("updated", report)
 
 
 if __name__ == "__main__":
