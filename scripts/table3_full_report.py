@@ -55,12 +55,14 @@ def shortened_outputs(report):
     return out
 
 
-def interval_rates(run):
-    """(interval mid-times from the run's start [s], 90-degree outputs [kg/h]) at the section."""
+def interval_rates(run, origin=None):
+    """(interval mid-times from origin [s], 90-degree outputs [kg/h], origin) at the section;
+    origin: the pre-fill's end when given (a run continued from a later checkpoint then keeps
+    its flow times), else the run's first observation."""
     h = run["h5"]
     t = h["time_series/time_s"]
     m = h["time_series/mass_beyond_section_kg"]
-    start = t[0]
+    start = t[0] if origin is None else origin
     return 0.5 * (t[1:] + t[:-1]) - start, np.diff(m) / np.diff(t) * 3600, start
 
 
@@ -129,12 +131,19 @@ def main():
     ap.add_argument("--short", default="docs/validation.md")
     ap.add_argument("--prefill")
     ap.add_argument("--out", default="docs")
+    ap.add_argument("--note", action="append", default=[], metavar="RUN=TEXT",
+                    help="a line on one run under the table (why it was continued, say)")
     a = ap.parse_args()
+    notes = dict((int(n.split("=", 1)[0]), n.split("=", 1)[1]) for n in a.note)
     figdir = os.path.join(a.out, "figures", "validation-full")
     os.makedirs(figdir, exist_ok=True)
     runs = {k: load_run(os.path.join(a.runs, f"run{k}")) for k in SEED_TABLE3}
     done = {k: r for k, r in runs.items() if r and "time_series/time_s" in r["h5"]}
     short = shortened_outputs(a.short)
+    t_prefill = None  # the flow time's origin: the pre-fill's end
+    if a.prefill and os.path.exists(a.prefill):
+        with h5py.File(a.prefill, "r") as f:
+            t_prefill = float(f.attrs["time_s"])
     lines = []
     P = lines.append
     P("# The seed's Table 3 at its own flow times")
@@ -146,9 +155,9 @@ def main():
     P("")
     P("## Runs")
     P("")
-    P("| run | rpm | flow time [s] | window [s] | output at 4.5 L/D [kg/h] ± se | 90° intervals | drift over the window [kg/h per s] ± se | first / second half of the window [kg/h] | steady (summary) | shortened run: flow time [s], output [kg/h] | full − shortened | wall [s] | particle-steps/s |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    xs, ys, xs_short, ys_short = [], [], [], []
+    P("| run | rpm | flow time [s] | window [s] | output at 4.5 L/D [kg/h] ± se | 90° intervals | drift over the window [kg/h per s] ± se | first / second half of the window [kg/h] | steady (summary) | shortened run: flow time [s], output [kg/h] | full − shortened | largest overlap [d] | wall [s] | particle-steps/s |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    xs, ys, xs_short, ys_short, cont = [], [], [], [], []
     series = {}
     for k, (rpm, t_seed) in SEED_TABLE3.items():
         r = done.get(k)
@@ -158,12 +167,12 @@ def main():
             ys_short.append(sh[1])
         if not r:
             P(f"| {k} | {rpm} | {t_seed} (not run) | | | | | | | "
-              f"{'%.2f, %.2f' % sh if sh else ''} | | | |")
+              f"{'%.2f, %.2f' % sh if sh else ''} | | | | |")
             continue
         s = r["summary"]
         o = s.get("output", {})
         q, se = o.get("kg_per_h", float("nan")), o.get("standard_error_kg_per_h", float("nan"))
-        t, rates, start = interval_rates(r)
+        t, rates, start = interval_rates(r, t_prefill)
         w0, w1 = o.get("window_start_s", start) - start, o.get("window_end_s", start) - start
         sel = (t >= w0) & (t <= w1)
         b, bse = drift(t[sel], rates[sel])
@@ -175,10 +184,19 @@ def main():
         P(f"| {k} | {rpm} | {flow:.2f} | {w0:.2f}–{w1:.2f} | {q:.2f} ± {se:.2f} | {int(sel.sum())} | "
           f"{b:+.2f} ± {bse:.2f} | {first:.1f} / {second:.1f} | {'yes' if o.get('steady') else 'no'} | "
           f"{'%.2f, %.2f' % sh if sh else '–'} | {('%+.2f (%+.1f %%)' % (q - sh[1], 100 * (q - sh[1]) / sh[1])) if sh else '–'} | "
+          f"{np.nanmax(r['h5'].get('time_series/max_overlap_fraction', [np.nan])):.2f} | "
           f"{s.get('wall_seconds', 0):.0f} | {s.get('particle_steps_per_second', 0):.3g} |")
         xs.append(rpm)
         ys.append(q)
+        if t_prefill is not None and r["h5"]["time_series/time_s"][0] - t_prefill > 0.05:
+            cont.append(f"run {k} ({rpm} rpm) was continued (`--from`) from a checkpoint at flow time "
+                        f"{r['h5']['time_series/time_s'][0] - t_prefill:.2f} s; its folder holds the "
+                        "90° outputs from there on. " + notes.get(k, ""))
     P("")
+    for c in cont:
+        P("- " + c)
+    if cont:
+        P("")
     P("(Output: the mass through the section at 4.5 L/D over the window, the last half of the flow "
       "time, and its standard error over the 90° intervals (summary.json `output`). Drift: the "
       "least-squares slope of the 90° outputs against time inside the window; a steady output has "
@@ -252,8 +270,8 @@ def main():
         if "coordination/contacts" in h:
             c = h["coordination/contacts"]
             f0 = h["coordination/frequency_start"]
-            ax.plot(c, f0, "k-o", ms=3, label="t = 0 (settled pre-fill)")
-            P(f"- Coordination (pellets and walls), t = 0: mean {(c * f0).sum():.2f}.")
+            ax.plot(c, f0, "k-o", ms=3, label="t = 0, contact record (all pellets)")
+            P(f"- t = 0 (the settled pre-fill), contact record, all pellets: mean {(c * f0).sum():.2f}.")
         g = SEED_GEOMETRY
         snap_files = [sp for sp, _ in at.values()]
         states = packing_states(r5, a.prefill, snap_files)
