@@ -237,14 +237,13 @@ def main():
     P("## Specific output (seed Fig 8, Table 4)")
     P("")
     if xs:
-        origin = float(np.dot(xs, ys) / np.dot(xs, xs))
+        origin = fit(xs, ys)[0]
         per_run = ", ".join(f"{y / x:.3f} at {x} rpm" for x, y in zip(xs, ys))
         P(f"Full flow times, {len(xs)} run(s): slope through the origin **{origin:.3f} kg/h/rpm** "
           f"(per run: {per_run}).")
         sel = [i for i, x in enumerate(xs_short) if x in xs]
         if sel:
-            so = float(np.dot([xs_short[i] for i in sel], [ys_short[i] for i in sel]) /
-                       np.dot([xs_short[i] for i in sel], [xs_short[i] for i in sel]))
+            so = fit([xs_short[i] for i in sel], [ys_short[i] for i in sel])[0]
             P(f"The shortened runs at the same speeds: {so:.3f} kg/h/rpm; all seven shortened runs: "
               f"{fit(xs_short, ys_short)[0]:.3f} kg/h/rpm.")
         P("")
@@ -312,7 +311,7 @@ def main():
         P("")
         P("![coordination at the flow times](figures/validation-full/fig9_coordination_flow_times.png)")
         P("")
-        states = packing_states(r5, a.prefill, [sp for sp, _ in at.values()])
+        # the same states as Fig 9's: the pre-fill and the snapshots at the seed's times
         for ln in draw_packing(states, os.path.join(figdir, "fig14_packing_across.png"),
                                os.path.join(figdir, "fig15_packing_along.png")):
             P("- Packing at " + ln + ".")
